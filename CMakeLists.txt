@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.16)
+project(mortar LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 11)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# The installed liblammps (Debian) and the matching full source headers
+# (Debian's source package, fetched by tools/install-deps.sh).
+set(LAMMPS_SOURCE_DIR "/opt/mortar-deps/lammps" CACHE PATH
+    "LAMMPS source tree whose src/ matches the installed liblammps")
+find_package(MPI REQUIRED COMPONENTS CXX)
+find_library(LAMMPS_LIBRARY NAMES lammps REQUIRED)
+if(NOT EXISTS "${LAMMPS_SOURCE_DIR}/src/fmt/format.h" OR NOT EXISTS "${LAMMPS_SOURCE_DIR}/src/lammps.h")
+  message(FATAL_ERROR "LAMMPS_SOURCE_DIR=${LAMMPS_SOURCE_DIR} has no src/lammps.h and src/fmt/; "
+                      "run tools/install-deps.sh or pass -DLAMMPS_SOURCE_DIR=<tree matching ${LAMMPS_LIBRARY}>")
+endif()
+
+# Engine-independent force law (header only).
+add_library(mortar_law INTERFACE)
+target_include_directories(mortar_law INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src_extension/law)
+
+# LAMMPS adapter: libmortar + the lmp-mortar driver.
+add_library(mortar SHARED
+  src_extension/lammps/bond_mortar.cpp
+  src_extension/lammps/fix_mortar.cpp
+  src_extension/lammps/fix_mortar_bonds.cpp
+  src_extension/lammps/mortar_register.cpp)
+target_include_directories(mortar PUBLIC ${LAMMPS_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/src_extension/lammps)
+target_compile_definitions(mortar PUBLIC LAMMPS_SMALLBIG)
+target_link_libraries(mortar PUBLIC mortar_law ${LAMMPS_LIBRARY} MPI::MPI_CXX)
+target_compile_options(mortar PRIVATE -Wall -Wextra -Wno-unused-parameter)
+
+add_executable(lmp-mortar src_extension/lammps/main.cpp)
+target_link_libraries(lmp-mortar PRIVATE mortar)
+set_target_properties(lmp-mortar PROPERTIES BUILD_RPATH "${CMAKE_CURRENT_BINARY_DIR}")
+
+include(GNUInstallDirs)
+install(TARGETS mortar lmp-mortar)
+
+option(MORTAR_TESTS "Build and register the tests" ON)
+if(MORTAR_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,422 @@
+/* bond_style mortar: see bond_mortar.h and docs/bond_mortar.md. */
+
+#include "bond_mortar.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "fix_mortar.h"
+#include "force.h"
+#include "memory.h"
+#include "modify.h"
+#include "neighbor.h"
+#include "update.h"
+#include "utils.h"
+
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+
+BondMortar::BondMortar(LAMMPS *lmp) :
+    Bond(lmp), cache_valid(false), cache_ncalls(-1), any_damping(false), fix(nullptr)
+{
+  writedata = 1;
+}
+
+BondMortar::~BondMortar()
+{
+  if (allocated) memory->destroy(setflag);
+}
+
+void BondMortar::allocate()
+{
+  allocated = 1;
+  const int n = atom->nbondtypes + 1;
+  memory->create(setflag, n, "bond:setflag");
+  for (int i = 0; i < n; i++) setflag[i] = 0;
+  kn.assign(n, 0.0);
+  ks.assign(n, 0.0);
+  vp.assign(n, 0.0);
+  vs.assign(n, 0.0);
+  damp.assign(n, 0.0);
+  speed_given.assign(n, 0);
+  strength.assign(n, mortar::Strength());
+  r0_max.assign(n, 0.0);
+}
+
+/* ---------------------------------------------------------------------- */
+
+bool BondMortar::parse_strength(const char *keyword, const char *value, double &out)
+{
+  if (strcmp(value, "inf") == 0 || strcmp(value, "INF") == 0) {
+    out = mortar::kInfinity;
+    return true;
+  }
+  out = utils::numeric(FLERR, value, false, lmp);
+  if (!(out >= 0.0))
+    error->all(FLERR, "bond_coeff mortar: {} must be >= 0 or inf, got {}", keyword, value);
+  return true;
+}
+
+/* bond_coeff N keyword value ... */
+
+void BondMortar::coeff(int narg, char **arg)
+{
+  if (narg < 3 || narg % 2 == 0)
+    error->all(FLERR, "bond_coeff mortar: expected 'N keyword value ...', got {} arguments",
+               narg);
+  if (!allocated) allocate();
+
+  int ilo, ihi;
+  utils::bounds(FLERR, arg[0], 1, atom->nbondtypes, ilo, ihi, error);
+
+  double kn_ = -1, ks_ = -1, vp_ = -1, vs_ = -1, damp_ = 0.0;
+  mortar::Strength s;
+  for (int iarg = 1; iarg < narg; iarg += 2) {
+    const char *key = arg[iarg];
+    const char *val = arg[iarg + 1];
+    auto positive = [&](const char *name) {
+      double v = utils::numeric(FLERR, val, false, lmp);
+      if (!(v > 0.0) || !std::isfinite(v))
+        error->all(FLERR, "bond_coeff mortar: {} must be a finite number > 0, got {}", name, val);
+      return v;
+    };
+    if (strcmp(key, "kn") == 0) kn_ = positive("kn");
+    else if (strcmp(key, "ks") == 0) ks_ = positive("ks");
+    else if (strcmp(key, "vp") == 0) vp_ = positive("vp");
+    else if (strcmp(key, "vs") == 0) vs_ = positive("vs");
+    else if (strcmp(key, "tension") == 0) parse_strength("tension", val, s.tension);
+    else if (strcmp(key, "cohesion") == 0) parse_strength("cohesion", val, s.cohesion);
+    else if (strcmp(key, "friction") == 0) {
+      s.friction = utils::numeric(FLERR, val, false, lmp);
+      if (!(s.friction >= 0.0) || !std::isfinite(s.friction))
+        error->all(FLERR, "bond_coeff mortar: friction must be a finite number >= 0, got {}", val);
+    } else if (strcmp(key, "damp") == 0) {
+      damp_ = utils::numeric(FLERR, val, false, lmp);
+      if (!(damp_ >= 0.0) || !std::isfinite(damp_))
+        error->all(FLERR, "bond_coeff mortar: damp must be a finite number >= 0, got {}", val);
+    } else
+      error->all(FLERR,
+                 "bond_coeff mortar: unknown keyword '{}' (expected kn ks vp vs tension "
+                 "cohesion friction damp)",
+                 key);
+  }
+
+  const bool springs = kn_ > 0 || ks_ > 0;
+  const bool speeds = vp_ > 0 || vs_ > 0;
+  if (springs && speeds)
+    error->all(FLERR, "bond_coeff mortar: give either 'kn K ks K' or 'vp V vs V', not both");
+  if (springs && (kn_ < 0 || ks_ < 0))
+    error->all(FLERR, "bond_coeff mortar: kn and ks must be given together");
+  if (speeds && (vp_ < 0 || vs_ < 0))
+    error->all(FLERR, "bond_coeff mortar: vp and vs must be given together");
+  if (!springs && !speeds)
+    error->all(FLERR, "bond_coeff mortar: a stiffness pair is required: 'kn K ks K' or 'vp V vs V'");
+
+  for (int i = ilo; i <= ihi; i++) {
+    kn[i] = springs ? kn_ : 0.0;
+    ks[i] = springs ? ks_ : 0.0;
+    vp[i] = speeds ? vp_ : 0.0;
+    vs[i] = speeds ? vs_ : 0.0;
+    speed_given[i] = speeds ? 1 : 0;
+    damp[i] = damp_;
+    strength[i] = s;
+    setflag[i] = 1;
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void BondMortar::init_style()
+{
+  if (domain->dimension != 2)
+    error->all(FLERR, "bond_style mortar is 2D only (dimension 2); this input is 3D");
+  if (!force->newton_bond)
+    error->all(FLERR, "bond_style mortar requires newton_bond on ('newton on' or 'newton on on')");
+  if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
+    error->all(FLERR, "bond_style mortar requires per-atom radius, mass, omega and torque: "
+                      "use 'atom_style hybrid sphere bond'");
+  if (!comm->ghost_velocity)
+    error->all(FLERR, "bond_style mortar requires ghost velocities: use 'comm_modify vel yes'");
+
+  fix = nullptr;
+  int found = 0;
+  for (int i = 0; i < modify->nfix; i++)
+    if (strcmp(modify->fix[i]->style, "mortar") == 0) {
+      fix = static_cast<FixMortar *>(modify->fix[i]);
+      found++;
+    }
+  if (found == 0)
+    error->all(FLERR, "bond_style mortar requires fix mortar: add 'fix ID all mortar' "
+                      "before the run");
+  if (found > 1) error->all(FLERR, "bond_style mortar: fix mortar is defined {} times", found);
+
+  any_damping = false;
+  for (int i = 1; i <= atom->nbondtypes; i++)
+    if (damp[i] > 0.0) any_damping = true;
+  cache_valid = false;
+}
+
+/* ---------------------------------------------------------------------- */
+
+mortar::Springs BondMortar::springs_of(int type, int i, int j, double r0) const
+{
+  const double mi = atom->rmass[i], mj = atom->rmass[j];
+  mortar::Springs k;
+  if (speed_given[type]) {
+    k.kn = mortar::stiffness_from_speed(vp[type], mi, mj, r0);
+    k.ks = mortar::stiffness_from_speed(vs[type], mi, mj, r0);
+  } else {
+    k.kn = kn[type];
+    k.ks = ks[type];
+  }
+  if (damp[type] > 0.0) {
+    k.cn = mortar::dashpot(damp[type], k.kn, mi, mj);
+    k.cs = mortar::dashpot(damp[type], k.ks, mi, mj);
+  }
+  return k;
+}
+
+/* Map every bond-list entry to its history slot, and give a bond seen
+   for the first time its reference length. Runs after each neighbour
+   build, so the per-step loop touches contiguous cache entries only. */
+
+void BondMortar::rebuild_cache()
+{
+  int **bondlist = neighbor->bondlist;
+  const int nbondlist = neighbor->nbondlist;
+  double **x = atom->x;
+  tagint *tag = atom->tag;
+  int **bond_type = atom->bond_type;
+
+  cache.resize(nbondlist);
+  for (int n = 0; n < nbondlist; n++) {
+    CachedBond &c = cache[n];
+    c.history = nullptr;
+    c.slot = -1;
+    const int type = bondlist[n][2];
+    if (type <= 0) continue;
+    const int i = bondlist[n][0], j = bondlist[n][1];
+    const int m = fix->find_slot(i, tag[j]);
+    if (m < 0 || bond_type[i][m] != type)
+      error->one(FLERR, "bond_style mortar: bond {}-{} not found in the bond list of atom {}",
+                 tag[i], tag[j], tag[i]);
+    double *h = fix->history(i, m);
+    if (h[FixMortar::PARTNER] != static_cast<double>(tag[j])) {
+      const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1];
+      const double r0 = sqrt(dx * dx + dy * dy);
+      if (!(r0 > 1e-12 * (atom->radius[i] + atom->radius[j])))
+        error->one(FLERR,
+                   "bond_style mortar: bonded atoms {} and {} coincide (r0 = {}); a bond needs "
+                   "distinct centres",
+                   tag[i], tag[j], r0);
+      h[FixMortar::PARTNER] = static_cast<double>(tag[j]);
+      h[FixMortar::R0] = r0;
+      h[FixMortar::US] = 0.0;
+    }
+    if (h[FixMortar::R0] > r0_max[type]) r0_max[type] = h[FixMortar::R0];
+    c.history = h;
+    c.slot = m;
+    c.springs = springs_of(type, i, j, h[FixMortar::R0]);
+  }
+  cache_valid = true;
+  cache_ncalls = neighbor->ncalls;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void BondMortar::compute(int eflag, int vflag)
+{
+  ev_init(eflag, vflag);
+  if (!cache_valid || cache_ncalls != neighbor->ncalls ||
+      static_cast<int>(cache.size()) != neighbor->nbondlist)
+    rebuild_cache();
+
+  if (any_damping) {
+    if (evflag) eval<true, true>();
+    else eval<true, false>();
+  } else {
+    if (evflag) eval<false, true>();
+    else eval<false, false>();
+  }
+}
+
+template <bool DAMPED, bool EVFLAG> void BondMortar::eval()
+{
+  double **x = atom->x;
+  double **v = atom->v;
+  double **f = atom->f;
+  double **omega = atom->omega;
+  double **torque = atom->torque;
+  double *radius = atom->radius;
+  int **bondlist = neighbor->bondlist;
+  const int nbondlist = neighbor->nbondlist;
+  const int nlocal = atom->nlocal;
+  const double dt = update->dt;
+
+  for (int n = 0; n < nbondlist; n++) {
+    const int type = bondlist[n][2];
+    if (type <= 0) continue;
+    const int i = bondlist[n][0], j = bondlist[n][1];
+    CachedBond &c = cache[n];
+
+    mortar::Kinematics q;
+    q.dx = x[j][0] - x[i][0];
+    q.dy = x[j][1] - x[i][1];
+    q.dvx = v[j][0] - v[i][0];
+    q.dvy = v[j][1] - v[i][1];
+    q.wi = omega[i][2];
+    q.wj = omega[j][2];
+    q.ri = radius[i];
+    q.rj = radius[j];
+    mortar::State s;
+    s.r0 = c.history[FixMortar::R0];
+    s.us = c.history[FixMortar::US];
+
+    const mortar::Result r = mortar::evaluate<DAMPED>(q, s, c.springs, strength[type], dt);
+    c.history[FixMortar::US] = s.us;
+
+    if (r.failure != mortar::Failure::none) {
+      bondlist[n][2] = 0;
+      atom->bond_type[i][c.slot] = 0;
+      fix->record_break(i, j, c.slot, type, static_cast<int>(r.failure), r.fn_elastic,
+                        r.fs_elastic);
+      continue;
+    }
+
+    f[i][0] += r.fx;
+    f[i][1] += r.fy;
+    torque[i][2] += r.ti;
+    f[j][0] -= r.fx;
+    f[j][1] -= r.fy;
+    torque[j][2] += r.tj;
+
+    if (EVFLAG) tally(i, j, nlocal, r.energy, r, -q.dx, -q.dy);
+  }
+}
+
+/* Energy and virial of a non-central pair force (fx, fy) on i, with
+   del = x_i - x_j; the convention of LAMMPS's granular pair styles. */
+
+void BondMortar::tally(int i, int j, int nlocal, double ebond, const mortar::Result &r,
+                       double delx, double dely)
+{
+  if (eflag_either) {
+    if (eflag_global) energy += ebond;
+    if (eflag_atom) {
+      if (i < nlocal) eatom[i] += 0.5 * ebond;
+      if (j < nlocal) eatom[j] += 0.5 * ebond;
+    }
+  }
+  if (vflag_either) {
+    const double v0 = delx * r.fx, v1 = dely * r.fy, v3 = delx * r.fy;
+    if (vflag_global) {
+      virial[0] += v0;
+      virial[1] += v1;
+      virial[3] += v3;
+    }
+    if (vflag_atom) {
+      vatom[i][0] += 0.5 * v0;
+      vatom[i][1] += 0.5 * v1;
+      vatom[i][3] += 0.5 * v3;
+      vatom[j][0] += 0.5 * v0;
+      vatom[j][1] += 0.5 * v1;
+      vatom[j][3] += 0.5 * v3;
+    }
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+double BondMortar::equilibrium_distance(int type)
+{
+  return (allocated && type < static_cast<int>(r0_max.size())) ? r0_max[type] : 0.0;
+}
+
+void BondMortar::write_restart(FILE *fp)
+{
+  const int n = atom->nbondtypes;
+  fwrite(&kn[1], sizeof(double), n, fp);
+  fwrite(&ks[1], sizeof(double), n, fp);
+  fwrite(&vp[1], sizeof(double), n, fp);
+  fwrite(&vs[1], sizeof(double), n, fp);
+  fwrite(&damp[1], sizeof(double), n, fp);
+  for (int i = 1; i <= n; i++) {
+    const double values[3] = {strength[i].tension, strength[i].cohesion, strength[i].friction};
+    fwrite(values, sizeof(double), 3, fp);
+  }
+}
+
+void BondMortar::read_restart(FILE *fp)
+{
+  allocate();
+  const int n = atom->nbondtypes;
+  std::vector<double> buf(8 * n);
+  if (comm->me == 0) {
+    for (int k = 0; k < 5; k++)
+      utils::sfread(FLERR, &buf[k * n], sizeof(double), n, fp, nullptr, error);
+    utils::sfread(FLERR, &buf[5 * n], sizeof(double), 3 * n, fp, nullptr, error);
+  }
+  MPI_Bcast(buf.data(), 8 * n, MPI_DOUBLE, 0, world);
+  for (int i = 1; i <= n; i++) {
+    kn[i] = buf[i - 1];
+    ks[i] = buf[n + i - 1];
+    vp[i] = buf[2 * n + i - 1];
+    vs[i] = buf[3 * n + i - 1];
+    damp[i] = buf[4 * n + i - 1];
+    speed_given[i] = vp[i] > 0.0 ? 1 : 0;
+    strength[i].tension = buf[5 * n + 3 * (i - 1)];
+    strength[i].cohesion = buf[5 * n + 3 * (i - 1) + 1];
+    strength[i].friction = buf[5 * n + 3 * (i - 1) + 2];
+    setflag[i] = 1;
+  }
+}
+
+static std::string strength_text(double value)
+{
+  return std::isinf(value) ? std::string("inf") : fmt::format("{:.17g}", value);
+}
+
+void BondMortar::write_data(FILE *fp)
+{
+  for (int i = 1; i <= atom->nbondtypes; i++) {
+    std::string line = speed_given[i] ? fmt::format("{} vp {:.17g} vs {:.17g}", i, vp[i], vs[i])
+                                      : fmt::format("{} kn {:.17g} ks {:.17g}", i, kn[i], ks[i]);
+    line += fmt::format(" tension {} cohesion {} friction {:.17g} damp {:.17g}\n",
+                        strength_text(strength[i].tension), strength_text(strength[i].cohesion),
+                        strength[i].friction, damp[i]);
+    fputs(line.c_str(), fp);
+  }
+}
+
+/* Energy and radial force of the bond between local atoms i and j, for
+   compute bond/local. fforce * (x_i - x_j) is the normal force on i. */
+
+double BondMortar::single(int type, double rsq, int i, int j, double &fforce)
+{
+  fforce = 0.0;
+  if (!fix || type <= 0) return 0.0;
+  tagint *tag = atom->tag;
+  int owner = i, partner = j;
+  int m = (i < atom->nlocal) ? fix->find_slot(i, tag[j]) : -1;
+  if (m < 0 && j < atom->nlocal) {
+    owner = j;
+    partner = i;
+    m = fix->find_slot(j, tag[i]);
+  }
+  const double r = sqrt(rsq);
+  if (m < 0) return 0.0;
+  const double *h = fix->history(owner, m);
+  if (h[FixMortar::PARTNER] != static_cast<double>(tag[partner])) return 0.0;    // not yet seen
+  const mortar::Springs k = springs_of(type, owner, partner, h[FixMortar::R0]);
+  const double stretch = r - h[FixMortar::R0];
+  if (r > 0.0) fforce = -k.kn * stretch / r;
+  return 0.5 * (k.kn * stretch * stretch + k.ks * h[FixMortar::US] * h[FixMortar::US]);
+}
+
+double BondMortar::memory_usage()
+{
+  return Bond::memory_usage() + static_cast<double>(cache.capacity()) * sizeof(CachedBond);
+}

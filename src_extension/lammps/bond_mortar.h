@@ -1,0 +1,76 @@
+/* bond_style mortar: breakable normal + tangential mortar springs between
+   2D discs (modified DEM). The physics is in src_extension/law/mortar_law.h;
+   this class adapts it to LAMMPS's bond list, forces, torques and virial.
+   The per-bond history lives in fix mortar, with the atoms. */
+
+#ifdef BOND_CLASS
+// clang-format off
+BondStyle(mortar,BondMortar);
+// clang-format on
+#else
+
+#ifndef LMP_BOND_MORTAR_H
+#define LMP_BOND_MORTAR_H
+
+#include "bond.h"
+#include "mortar_law.h"
+
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class FixMortar;
+
+class BondMortar : public Bond {
+ public:
+  BondMortar(class LAMMPS *);
+  ~BondMortar() override;
+  void init_style() override;
+  void compute(int, int) override;
+  void coeff(int, char **) override;
+  double equilibrium_distance(int) override;
+  void write_restart(FILE *) override;
+  void read_restart(FILE *) override;
+  void write_data(FILE *) override;
+  double single(int, double, int, int, double &) override;
+  double memory_usage() override;
+
+  // Spring and dashpot constants of one bond of type `type` between
+  // local/ghost atoms i and j with reference length r0.
+  mortar::Springs springs_of(int type, int i, int j, double r0) const;
+  const mortar::Strength &strength_of(int type) const { return strength[type]; }
+  bool uses_wave_speeds(int type) const { return speed_given[type]; }
+  double p_wave_speed(int type) const { return vp[type]; }
+  void invalidate_cache() { cache_valid = false; }
+
+ private:
+  // Per-type coefficients as given in bond_coeff.
+  std::vector<double> kn, ks, vp, vs, damp;
+  std::vector<char> speed_given;
+  std::vector<mortar::Strength> strength;
+  std::vector<double> r0_max;    // largest reference length seen, per type
+
+  // Per bond-list entry: where its history is and its constants.
+  struct CachedBond {
+    double *history;    // fix mortar slot: [tag of partner, r0, us]
+    mortar::Springs springs;
+    int slot;           // index in the owner's bond list
+  };
+  std::vector<CachedBond> cache;
+  bool cache_valid;
+  bigint cache_ncalls;
+  bool any_damping;
+  FixMortar *fix;
+
+  void allocate();
+  void rebuild_cache();
+  template <bool DAMPED, bool EVFLAG> void eval();
+  void tally(int i, int j, int nlocal, double energy, const mortar::Result &r, double delx,
+             double dely);
+  bool parse_strength(const char *keyword, const char *value, double &out);
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

@@ -1,0 +1,151 @@
+// The mortar-spring force law of the modified Distinct Element Method
+// (seed paper: "Fracture tests of masonry concrete elements by granular
+// assembly simulation"), independent of any MD engine.
+//
+// A bond joins disc i and disc j in the xy-plane. It carries
+//   - a normal spring on the change of centre distance r - r0, and
+//   - a tangential spring on the accumulated relative tangential
+//     displacement us at the contact point (rotations included),
+// each with an optional dashpot. Sign conventions:
+//   n = (x_j - x_i)/r, t = n rotated by +90 degrees (t = z x n),
+//   fn > 0 is tension (the bond pulls i towards j),
+//   fs is the tangential force on j along t (i gets -fs t).
+// The contact point splits r in proportion to the radii, so a rigid
+// rotation of the pair produces no tangential displacement and the two
+// forces act at one point (angular momentum is conserved).
+//
+// Failure (seed eq. 4 for shear) is checked on the elastic forces;
+// the dashpots are numerical dissipation, not strength:
+//   tension: fn_el > Ft
+//   shear:   |fs_el| > c + mu * max(0, -fn_el)
+// Tension wins when both hold in the same step.
+//
+// Units: any consistent set (forces in force, lengths in distance, ...).
+#ifndef MORTAR_LAW_H
+#define MORTAR_LAW_H
+
+#include <cmath>
+#include <limits>
+
+namespace mortar {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+// Failure thresholds of one bond type. Infinity = unbreakable in that mode.
+struct Strength {
+  double tension = kInfinity;    // Ft, force
+  double cohesion = kInfinity;   // c, force
+  double friction = 0.0;         // mu, dimensionless
+};
+
+// Spring and dashpot coefficients of one bond.
+struct Springs {
+  double kn = 0.0;   // normal stiffness, force/distance
+  double ks = 0.0;   // tangential stiffness, force/distance
+  double cn = 0.0;   // normal dashpot, force*time/distance
+  double cs = 0.0;   // tangential dashpot, force*time/distance
+};
+
+// History carried by a bond from step to step.
+struct State {
+  double r0 = 0.0;   // reference length: centre distance when first seen
+  double us = 0.0;   // accumulated tangential displacement at the contact
+};
+
+// Geometry and relative kinematics of the two discs at this step.
+struct Kinematics {
+  double dx = 0.0, dy = 0.0;     // x_j - x_i (closest image)
+  double dvx = 0.0, dvy = 0.0;   // v_j - v_i
+  double wi = 0.0, wj = 0.0;     // angular velocities about z
+  double ri = 0.0, rj = 0.0;     // radii
+};
+
+enum class Failure : int { none = 0, tension = 1, shear = 2 };
+
+struct Result {
+  double fx = 0.0, fy = 0.0;   // force on i; j gets (-fx, -fy)
+  double ti = 0.0, tj = 0.0;   // torques about z on i and on j
+  double fn = 0.0, fs = 0.0;   // normal and tangential force (with dashpots)
+  double fn_elastic = 0.0, fs_elastic = 0.0;
+  double energy = 0.0;         // elastic energy stored in the two springs
+  Failure failure = Failure::none;
+};
+
+// Harmonic mean of two masses, the mass of the 1D chain relation.
+inline double harmonic_mean(double mi, double mj) { return 2.0 * mi * mj / (mi + mj); }
+
+// Spring constant from a wave speed by the 1D-chain relation
+// V = r0 sqrt(k/m)  =>  k = m V^2 / r0^2, m = harmonic mean of the masses.
+inline double stiffness_from_speed(double speed, double mi, double mj, double r0) {
+  return harmonic_mean(mi, mj) * speed * speed / (r0 * r0);
+}
+
+// Dashpot for a critical damping ratio zeta of the two-body mode with
+// reduced mass m* = mi mj / (mi + mj):  c = 2 zeta sqrt(k m*).
+inline double dashpot(double zeta, double k, double mi, double mj) {
+  return 2.0 * zeta * std::sqrt(k * mi * mj / (mi + mj));
+}
+
+inline Failure failure_of(double fn_elastic, double fs_elastic, const Strength &s) {
+  if (fn_elastic > s.tension) return Failure::tension;
+  const double compression = fn_elastic < 0.0 ? -fn_elastic : 0.0;
+  if (std::fabs(fs_elastic) > s.cohesion + s.friction * compression) return Failure::shear;
+  return Failure::none;
+}
+
+// Angular frequency squared of the bond's fastest mode when the discs
+// carry the masses mi, mj and moments of inertia Ii, Ij given. With each
+// disc's mass and inertia divided by its number of bonds, the largest of
+// these over all bonds bounds the network's highest frequency from above
+// (element-by-element bound), so dt_crit = 2 / sqrt(max) is safe for
+// velocity Verlet.
+inline double max_omega_squared(const Springs &k, double mi, double mj, double Ii, double Ij,
+                                double li, double lj) {
+  const double normal = k.kn * (1.0 / mi + 1.0 / mj);
+  const double tangential = k.ks * (1.0 / mi + 1.0 / mj + li * li / Ii + lj * lj / Ij);
+  return normal > tangential ? normal : tangential;
+}
+
+// One step of the law. `state.us` is advanced by the relative tangential
+// velocity times dt (velocities at the half step in velocity Verlet give
+// the exact translational increment). On failure the bond carries no force
+// this step; the forces at failure are reported in fn, fs.
+template <bool DAMPED = true>
+inline Result evaluate(const Kinematics &q, State &state, const Springs &k, const Strength &s,
+                       double dt) {
+  Result out;
+  const double r = std::sqrt(q.dx * q.dx + q.dy * q.dy);
+  const double inv_r = 1.0 / r;
+  const double nx = q.dx * inv_r, ny = q.dy * inv_r;
+  const double tx = -ny, ty = nx;
+  const double li = r * q.ri / (q.ri + q.rj);
+  const double lj = r - li;
+
+  const double vt = q.dvx * tx + q.dvy * ty - (q.wi * li + q.wj * lj);
+  state.us += vt * dt;
+
+  const double stretch = r - state.r0;
+  out.fn_elastic = k.kn * stretch;
+  out.fs_elastic = -k.ks * state.us;
+  out.fn = out.fn_elastic;
+  out.fs = out.fs_elastic;
+  if (DAMPED) {
+    const double vn = q.dvx * nx + q.dvy * ny;
+    out.fn += k.cn * vn;
+    out.fs -= k.cs * vt;
+  }
+  out.energy = 0.5 * (k.kn * stretch * stretch + k.ks * state.us * state.us);
+
+  out.failure = failure_of(out.fn_elastic, out.fs_elastic, s);
+  if (out.failure != Failure::none) return out;
+
+  out.fx = out.fn * nx - out.fs * tx;
+  out.fy = out.fn * ny - out.fs * ty;
+  out.ti = -li * out.fs;
+  out.tj = -lj * out.fs;
+  return out;
+}
+
+}  // namespace mortar
+
+#endif

@@ -1,0 +1,21 @@
+# Unit tests of the force law: GoogleTest, no LAMMPS.
+find_package(GTest REQUIRED)
+add_executable(test_mortar_law unit/test_mortar_law.cpp)
+target_link_libraries(test_mortar_law PRIVATE mortar_law GTest::gtest_main)
+include(GoogleTest)
+gtest_discover_tests(test_mortar_law)
+
+# LAMMPS and Python tests: pytest on Debian's python (it has python3-lammps),
+# one ctest entry per test file so that ctest -j spreads them.
+set(MORTAR_PYTHON "/usr/bin/python3" CACHE FILEPATH "Python with python3-lammps, numpy, pytest")
+file(GLOB MORTAR_PYTESTS ${CMAKE_CURRENT_SOURCE_DIR}/lammps/test_*.py ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+foreach(test_file ${MORTAR_PYTESTS})
+  get_filename_component(test_name ${test_file} NAME_WE)
+  get_filename_component(test_dir ${test_file} DIRECTORY)
+  get_filename_component(test_group ${test_dir} NAME)
+  add_test(NAME ${test_group}.${test_name}
+           COMMAND ${MORTAR_PYTHON} -m pytest -q -p no:cacheprovider ${test_file})
+  set_tests_properties(${test_group}.${test_name} PROPERTIES
+    ENVIRONMENT "MORTAR_LMP=$<TARGET_FILE:lmp-mortar>;MORTAR_LIB=$<TARGET_FILE:mortar>;MORTAR_ROOT=${PROJECT_SOURCE_DIR};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;OMP_NUM_THREADS=1"
+    TIMEOUT 600)
+endforeach()
