@@ -15,18 +15,22 @@
 #include "utils.h"
 
 #include <cmath>
+#include <algorithm>
 #include <cstring>
 
 using namespace LAMMPS_NS;
 
 BondMortar::BondMortar(LAMMPS *lmp) :
-    Bond(lmp), cache_valid(false), cache_ncalls(-1), any_damping(false), fix(nullptr)
+    Bond(lmp), per_bond_springs(false), cache_valid(false), cache_ncalls(-1), any_damping(false),
+    history_dirty(false), fix(nullptr)
 {
   writedata = 1;
 }
 
 BondMortar::~BondMortar()
 {
+  // Keep the latest history if the fix outlives this style.
+  if (fix && modify->find_fix_by_style("^mortar$") >= 0) sync_history();
   if (allocated) memory->destroy(setflag);
 }
 
@@ -148,14 +152,19 @@ void BondMortar::init_style()
       fix = static_cast<FixMortar *>(modify->fix[i]);
       found++;
     }
-  if (found == 0)
+  // Commands such as create_bonds initialise the styles outside a run;
+  // the fix is only needed once forces are computed.
+  if (found == 0 && update->whichflag != 0)
     error->all(FLERR, "bond_style mortar requires fix mortar: add 'fix ID all mortar' "
                       "before the run");
   if (found > 1) error->all(FLERR, "bond_style mortar: fix mortar is defined {} times", found);
 
-  any_damping = false;
-  for (int i = 1; i <= atom->nbondtypes; i++)
+  any_damping = per_bond_springs = false;
+  for (int i = 1; i <= atom->nbondtypes; i++) {
     if (damp[i] > 0.0) any_damping = true;
+    if (speed_given[i]) per_bond_springs = true;
+  }
+  sync_history();
   cache_valid = false;
 }
 
@@ -179,23 +188,31 @@ mortar::Springs BondMortar::springs_of(int type, int i, int j, double r0) const
   return k;
 }
 
-/* Map every bond-list entry to its history slot, and give a bond seen
-   for the first time its reference length. Runs after each neighbour
-   build, so the per-step loop touches contiguous cache entries only. */
+/* Gather, for every bond-list entry, its history and constants into
+   bond-ordered arrays, and give a bond seen for the first time its
+   reference length. Runs after each neighbour build. */
 
 void BondMortar::rebuild_cache()
 {
+  sync_history();
   int **bondlist = neighbor->bondlist;
   const int nbondlist = neighbor->nbondlist;
   double **x = atom->x;
+  double *radius = atom->radius;
   tagint *tag = atom->tag;
   int **bond_type = atom->bond_type;
 
-  cache.resize(nbondlist);
+  r0_.assign(nbondlist, 0.0);
+  us_.assign(nbondlist, 0.0);
+  fraction_.assign(nbondlist, 0.5);
+  history_of_.assign(nbondlist, nullptr);
+  const bool need_k = per_bond_springs || any_damping;
+  kn_.assign(need_k ? nbondlist : 0, 0.0);
+  ks_.assign(need_k ? nbondlist : 0, 0.0);
+  cn_.assign(any_damping ? nbondlist : 0, 0.0);
+  cs_.assign(any_damping ? nbondlist : 0, 0.0);
+
   for (int n = 0; n < nbondlist; n++) {
-    CachedBond &c = cache[n];
-    c.history = nullptr;
-    c.slot = -1;
     const int type = bondlist[n][2];
     if (type <= 0) continue;
     const int i = bondlist[n][0], j = bondlist[n][1];
@@ -207,7 +224,7 @@ void BondMortar::rebuild_cache()
     if (h[FixMortar::PARTNER] != static_cast<double>(tag[j])) {
       const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1];
       const double r0 = sqrt(dx * dx + dy * dy);
-      if (!(r0 > 1e-12 * (atom->radius[i] + atom->radius[j])))
+      if (!(r0 > 1e-12 * (radius[i] + radius[j])))
         error->one(FLERR,
                    "bond_style mortar: bonded atoms {} and {} coincide (r0 = {}); a bond needs "
                    "distinct centres",
@@ -217,12 +234,31 @@ void BondMortar::rebuild_cache()
       h[FixMortar::US] = 0.0;
     }
     if (h[FixMortar::R0] > r0_max[type]) r0_max[type] = h[FixMortar::R0];
-    c.history = h;
-    c.slot = m;
-    c.springs = springs_of(type, i, j, h[FixMortar::R0]);
+    history_of_[n] = h;
+    r0_[n] = h[FixMortar::R0];
+    us_[n] = h[FixMortar::US];
+    fraction_[n] = mortar::contact_fraction(radius[i], radius[j]);
+    if (need_k) {
+      const mortar::Springs k = springs_of(type, i, j, r0_[n]);
+      kn_[n] = k.kn;
+      ks_[n] = k.ks;
+      if (any_damping) {
+        cn_[n] = k.cn;
+        cs_[n] = k.cs;
+      }
+    }
   }
   cache_valid = true;
   cache_ncalls = neighbor->ncalls;
+}
+
+void BondMortar::sync_history()
+{
+  if (!history_dirty) return;
+  const int n = static_cast<int>(history_of_.size());
+  for (int b = 0; b < n; b++)
+    if (history_of_[b]) history_of_[b][FixMortar::US] = us_[b];
+  history_dirty = false;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -231,69 +267,90 @@ void BondMortar::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
   if (!cache_valid || cache_ncalls != neighbor->ncalls ||
-      static_cast<int>(cache.size()) != neighbor->nbondlist)
+      static_cast<int>(r0_.size()) != neighbor->nbondlist)
     rebuild_cache();
 
+  const bool perbond = per_bond_springs || any_damping;
   if (any_damping) {
-    if (evflag) eval<true, true>();
-    else eval<true, false>();
+    if (evflag) eval<true, true, true>();
+    else eval<true, true, false>();
+  } else if (perbond) {
+    if (evflag) eval<false, true, true>();
+    else eval<false, true, false>();
   } else {
-    if (evflag) eval<false, true>();
-    else eval<false, false>();
+    if (evflag) eval<false, false, true>();
+    else eval<false, false, false>();
   }
+  history_dirty = true;
+  fix->history_stale = true;
 }
 
-template <bool DAMPED, bool EVFLAG> void BondMortar::eval()
+template <bool DAMPED, bool PERBOND, bool EVFLAG> void BondMortar::eval()
 {
-  double **x = atom->x;
-  double **v = atom->v;
-  double **f = atom->f;
-  double **omega = atom->omega;
-  double **torque = atom->torque;
-  double *radius = atom->radius;
+  // Flat views of LAMMPS's contiguous per-atom arrays: one load less per access.
+  const double *x = atom->x[0];
+  const double *v = atom->v[0];
+  const double *omega = atom->omega[0];
+  double *f = atom->f[0];
+  double *torque = atom->torque[0];
   int **bondlist = neighbor->bondlist;
   const int nbondlist = neighbor->nbondlist;
   const int nlocal = atom->nlocal;
   const double dt = update->dt;
+  double *us = us_.data();
+  const double *r0 = r0_.data(), *fraction = fraction_.data();
 
+  mortar::Springs k;
   for (int n = 0; n < nbondlist; n++) {
     const int type = bondlist[n][2];
     if (type <= 0) continue;
-    const int i = bondlist[n][0], j = bondlist[n][1];
-    CachedBond &c = cache[n];
+    const int i3 = 3 * bondlist[n][0], j3 = 3 * bondlist[n][1];
 
     mortar::Kinematics q;
-    q.dx = x[j][0] - x[i][0];
-    q.dy = x[j][1] - x[i][1];
-    q.dvx = v[j][0] - v[i][0];
-    q.dvy = v[j][1] - v[i][1];
-    q.wi = omega[i][2];
-    q.wj = omega[j][2];
-    q.ri = radius[i];
-    q.rj = radius[j];
+    q.dx = x[j3] - x[i3];
+    q.dy = x[j3 + 1] - x[i3 + 1];
+    q.dvx = v[j3] - v[i3];
+    q.dvy = v[j3 + 1] - v[i3 + 1];
+    q.wi = omega[i3 + 2];
+    q.wj = omega[j3 + 2];
     mortar::State s;
-    s.r0 = c.history[FixMortar::R0];
-    s.us = c.history[FixMortar::US];
+    s.r0 = r0[n];
+    s.us = us[n];
+    if (PERBOND) {
+      k.kn = kn_[n];
+      k.ks = ks_[n];
+      if (DAMPED) {
+        k.cn = cn_[n];
+        k.cs = cs_[n];
+      }
+    } else {
+      k.kn = kn[type];
+      k.ks = ks[type];
+    }
 
-    const mortar::Result r = mortar::evaluate<DAMPED>(q, s, c.springs, strength[type], dt);
-    c.history[FixMortar::US] = s.us;
+    const mortar::Result r =
+        mortar::evaluate_at<DAMPED>(q, fraction[n], s, k, strength[type], dt);
+    us[n] = s.us;
 
     if (r.failure != mortar::Failure::none) {
+      const int i = bondlist[n][0], j = bondlist[n][1];
       bondlist[n][2] = 0;
-      atom->bond_type[i][c.slot] = 0;
-      fix->record_break(i, j, c.slot, type, static_cast<int>(r.failure), r.fn_elastic,
+      history_of_[n] = nullptr;
+      const int slot = fix->find_slot(i, atom->tag[j]);
+      atom->bond_type[i][slot] = 0;
+      fix->record_break(i, j, slot, type, static_cast<int>(r.failure), r.fn_elastic,
                         r.fs_elastic);
       continue;
     }
 
-    f[i][0] += r.fx;
-    f[i][1] += r.fy;
-    torque[i][2] += r.ti;
-    f[j][0] -= r.fx;
-    f[j][1] -= r.fy;
-    torque[j][2] += r.tj;
+    f[i3] += r.fx;
+    f[i3 + 1] += r.fy;
+    torque[i3 + 2] += r.ti;
+    f[j3] -= r.fx;
+    f[j3 + 1] -= r.fy;
+    torque[j3 + 2] += r.tj;
 
-    if (EVFLAG) tally(i, j, nlocal, r.energy, r, -q.dx, -q.dy);
+    if (EVFLAG) tally(i3 / 3, j3 / 3, nlocal, r.energy, r, -q.dx, -q.dy);
   }
 }
 
@@ -398,6 +455,7 @@ double BondMortar::single(int type, double rsq, int i, int j, double &fforce)
 {
   fforce = 0.0;
   if (!fix || type <= 0) return 0.0;
+  sync_history();
   tagint *tag = atom->tag;
   int owner = i, partner = j;
   int m = (i < atom->nlocal) ? fix->find_slot(i, tag[j]) : -1;
@@ -418,5 +476,8 @@ double BondMortar::single(int type, double rsq, int i, int j, double &fforce)
 
 double BondMortar::memory_usage()
 {
-  return Bond::memory_usage() + static_cast<double>(cache.capacity()) * sizeof(CachedBond);
+  const double per_bond = r0_.capacity() + us_.capacity() + fraction_.capacity() +
+                         kn_.capacity() + ks_.capacity() + cn_.capacity() + cs_.capacity() +
+                         history_of_.capacity();
+  return Bond::memory_usage() + per_bond * sizeof(double);
 }

@@ -42,6 +42,8 @@ class BondMortar : public Bond {
   bool uses_wave_speeds(int type) const { return speed_given[type]; }
   double p_wave_speed(int type) const { return vp[type]; }
   void invalidate_cache() { cache_valid = false; }
+  // Write the working copy of us back to the atoms' history, if stale.
+  void sync_history();
 
  private:
   // Per-type coefficients as given in bond_coeff.
@@ -50,21 +52,23 @@ class BondMortar : public Bond {
   std::vector<mortar::Strength> strength;
   std::vector<double> r0_max;    // largest reference length seen, per type
 
-  // Per bond-list entry: where its history is and its constants.
-  struct CachedBond {
-    double *history;    // fix mortar slot: [tag of partner, r0, us]
-    mortar::Springs springs;
-    int slot;           // index in the owner's bond list
-  };
-  std::vector<CachedBond> cache;
+  // Bond-ordered working copy of the history and the per-bond constants,
+  // gathered from fix mortar after each neighbour build so the per-step
+  // loop streams through contiguous arrays. us is written back to the
+  // atoms' history (sync_history) before anything reads or moves it.
+  std::vector<double> r0_, us_, fraction_;   // hot: every step
+  std::vector<double> kn_, ks_, cn_, cs_;     // per bond only when needed
+  std::vector<double *> history_of_;         // cold: write-back targets
+  bool per_bond_springs;                     // some type uses vp/vs
   bool cache_valid;
   bigint cache_ncalls;
   bool any_damping;
+  bool history_dirty;
   FixMortar *fix;
 
   void allocate();
   void rebuild_cache();
-  template <bool DAMPED, bool EVFLAG> void eval();
+  template <bool DAMPED, bool PERBOND, bool EVFLAG> void eval();
   void tally(int i, int j, int nlocal, double energy, const mortar::Result &r, double delx,
              double dely);
   bool parse_strength(const char *keyword, const char *value, double &out);

@@ -25,7 +25,7 @@ using namespace FixConst;
 static constexpr int BREAK_COLUMNS = 9;
 
 FixMortar::FixMortar(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), history_(nullptr), width(0), dtcheck(DtCheck::warn), log_file(nullptr),
+    Fix(lmp, narg, arg), history_stale(false), history_(nullptr), width(0), dtcheck(DtCheck::warn), log_file(nullptr),
     breaks_every(0), bonds_every(0), broken_tension(0), broken_shear(0), local_rows(nullptr),
     max_local_rows(0), coordination(nullptr), max_coordination(0), dtcrit_step(-1),
     dtcrit_value(0.0)
@@ -117,7 +117,7 @@ FixMortar::~FixMortar()
 
 int FixMortar::setmask()
 {
-  return END_OF_STEP | MIN_POST_FORCE;
+  return PRE_EXCHANGE | MIN_PRE_EXCHANGE | END_OF_STEP | MIN_POST_FORCE | POST_RUN;
 }
 
 void FixMortar::post_constructor()
@@ -163,6 +163,36 @@ void FixMortar::end_of_step()
 void FixMortar::min_post_force(int)
 {
   process_breaks();
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixMortar::sync_history()
+{
+  if (!history_stale) return;
+  history_stale = false;
+  if (force->bond && strcmp(force->bond_style, "mortar") == 0)
+    static_cast<BondMortar *>(force->bond)->sync_history();
+}
+
+void FixMortar::setup_pre_exchange()
+{
+  sync_history();
+}
+
+void FixMortar::pre_exchange()
+{
+  sync_history();
+}
+
+void FixMortar::min_pre_exchange()
+{
+  sync_history();
+}
+
+void FixMortar::post_run()
+{
+  sync_history();
 }
 
 /* ---------------------------------------------------------------------- */
@@ -390,11 +420,13 @@ double FixMortar::compute_vector(int n)
 
 void FixMortar::grow_arrays(int nmax)
 {
+  sync_history();    // the bond style points into the rows about to move
   memory->grow(history_, nmax, width, "mortar:history");
 }
 
 void FixMortar::copy_arrays(int i, int j, int)
 {
+  sync_history();
   memcpy(history_[j], history_[i], sizeof(double) * width);
 }
 
@@ -405,6 +437,7 @@ void FixMortar::set_arrays(int i)
 
 int FixMortar::pack_exchange(int i, double *buf)
 {
+  sync_history();
   memcpy(buf, history_[i], sizeof(double) * width);
   return width;
 }
@@ -417,6 +450,7 @@ int FixMortar::unpack_exchange(int nlocal, double *buf)
 
 int FixMortar::pack_restart(int i, double *buf)
 {
+  sync_history();
   buf[0] = width + 1;    // other fixes skip this record by its length
   memcpy(buf + 1, history_[i], sizeof(double) * width);
   return width + 1;

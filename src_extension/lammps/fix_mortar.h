@@ -53,6 +53,15 @@ class FixMortar : public Fix {
   void unpack_reverse_comm(int, int *, double *) override;
   double memory_usage() override;
 
+  // Set by bond_style mortar when its working copy of the history is newer
+  // than the atoms'; sync_history() brings the atoms' copy up to date.
+  bool history_stale;
+  void sync_history();
+  void setup_pre_exchange() override;
+  void pre_exchange() override;
+  void min_pre_exchange() override;
+  void post_run() override;
+
   // History of slot m of local atom i (owner of the bond).
   double *history(int i, int m) { return history_[i] + m * NHISTORY; }
   // Slot of the bond of local atom i with the atom tagged `partner`, or -1.

@@ -64,6 +64,7 @@ void FixMortarBonds::fill_rows()
   const int ifix = modify->find_fix_by_style("^mortar$");
   if (ifix < 0) error->all(FLERR, "fix {} needs fix mortar", id);
   FixMortar *history = static_cast<FixMortar *>(modify->fix[ifix]);
+  history->sync_history();
 
   const int nlocal = atom->nlocal;
   int count = 0;

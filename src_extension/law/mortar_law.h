@@ -106,19 +106,24 @@ inline double max_omega_squared(const Springs &k, double mi, double mj, double I
   return normal > tangential ? normal : tangential;
 }
 
-// One step of the law. `state.us` is advanced by the relative tangential
-// velocity times dt (velocities at the half step in velocity Verlet give
-// the exact translational increment). On failure the bond carries no force
-// this step; the forces at failure are reported in fn, fs.
+// Where the contact point sits on the centre line, as a fraction of r
+// measured from disc i: the radii split the distance.
+inline double contact_fraction(double ri, double rj) { return ri / (ri + rj); }
+
+// One step of the law, with the contact fraction given (engines cache it
+// per bond). `state.us` is advanced by the relative tangential velocity
+// times dt (velocities at the half step in velocity Verlet give the exact
+// translational increment). On failure the bond carries no force this
+// step; the forces at failure are reported in fn, fs and the elastic parts.
 template <bool DAMPED = true>
-inline Result evaluate(const Kinematics &q, State &state, const Springs &k, const Strength &s,
-                       double dt) {
+inline Result evaluate_at(const Kinematics &q, double fraction, State &state, const Springs &k,
+                          const Strength &s, double dt) {
   Result out;
   const double r = std::sqrt(q.dx * q.dx + q.dy * q.dy);
   const double inv_r = 1.0 / r;
   const double nx = q.dx * inv_r, ny = q.dy * inv_r;
   const double tx = -ny, ty = nx;
-  const double li = r * q.ri / (q.ri + q.rj);
+  const double li = r * fraction;
   const double lj = r - li;
 
   const double vt = q.dvx * tx + q.dvy * ty - (q.wi * li + q.wj * lj);
@@ -144,6 +149,13 @@ inline Result evaluate(const Kinematics &q, State &state, const Springs &k, cons
   out.ti = -li * out.fs;
   out.tj = -lj * out.fs;
   return out;
+}
+
+// One step of the law with the contact point from the radii in q.
+template <bool DAMPED = true>
+inline Result evaluate(const Kinematics &q, State &state, const Springs &k, const Strength &s,
+                       double dt) {
+  return evaluate_at<DAMPED>(q, contact_fraction(q.ri, q.rj), state, k, s, dt);
 }
 
 }  // namespace mortar
