@@ -288,23 +288,26 @@ void BondMortar::compute(int eflag, int vflag)
 template <bool DAMPED, bool PERBOND, bool EVFLAG> void BondMortar::eval()
 {
   // Flat views of LAMMPS's contiguous per-atom arrays: one load less per access.
-  const double *x = atom->x[0];
-  const double *v = atom->v[0];
-  const double *omega = atom->omega[0];
-  double *f = atom->f[0];
-  double *torque = atom->torque[0];
-  int **bondlist = neighbor->bondlist;
+  const double *__restrict x = atom->x[0];
+  const double *__restrict v = atom->v[0];
+  const double *__restrict omega = atom->omega[0];
+  double *__restrict f = atom->f[0];
+  double *__restrict torque = atom->torque[0];
+  int *bondlist = neighbor->nbondlist ? neighbor->bondlist[0] : nullptr;    // rows of 3
   const int nbondlist = neighbor->nbondlist;
   const int nlocal = atom->nlocal;
   const double dt = update->dt;
-  double *us = us_.data();
-  const double *r0 = r0_.data(), *fraction = fraction_.data();
+  double *__restrict us = us_.data();
+  const double *kn_type = kn.data(), *ks_type = ks.data();
+  const mortar::Strength *strength_type = strength.data();
+  const double *__restrict r0 = r0_.data();
+  const double *__restrict fraction = fraction_.data();
 
   mortar::Springs k;
   for (int n = 0; n < nbondlist; n++) {
-    const int type = bondlist[n][2];
+    const int type = bondlist[3 * n + 2];
     if (type <= 0) continue;
-    const int i3 = 3 * bondlist[n][0], j3 = 3 * bondlist[n][1];
+    const int i3 = 3 * bondlist[3 * n], j3 = 3 * bondlist[3 * n + 1];
 
     mortar::Kinematics q;
     q.dx = x[j3] - x[i3];
@@ -324,17 +327,17 @@ template <bool DAMPED, bool PERBOND, bool EVFLAG> void BondMortar::eval()
         k.cs = cs_[n];
       }
     } else {
-      k.kn = kn[type];
-      k.ks = ks[type];
+      k.kn = kn_type[type];
+      k.ks = ks_type[type];
     }
 
     const mortar::Result r =
-        mortar::evaluate_at<DAMPED>(q, fraction[n], s, k, strength[type], dt);
+        mortar::evaluate_at<DAMPED>(q, fraction[n], s, k, strength_type[type], dt);
     us[n] = s.us;
 
     if (r.failure != mortar::Failure::none) {
-      const int i = bondlist[n][0], j = bondlist[n][1];
-      bondlist[n][2] = 0;
+      const int i = i3 / 3, j = j3 / 3;
+      bondlist[3 * n + 2] = 0;
       history_of_[n] = nullptr;
       const int slot = fix->find_slot(i, atom->tag[j]);
       atom->bond_type[i][slot] = 0;
