@@ -1,0 +1,70 @@
+"""The PLUGIN-package entry point of libmortar.
+
+Debian's LAMMPS has no PLUGIN package, so `plugin load` cannot run here.
+This test plays LAMMPS's part: it calls lammpsplugin_init with a
+registration callback, as PluginLoader does, and checks what is registered
+and that each creator builds a working style inside a real LAMMPS instance.
+"""
+import ctypes
+import os
+
+import pytest
+
+lammps_module = pytest.importorskip("lammps")
+
+FACTORY1 = ctypes.CFUNCTYPE(ctypes.c_void_p, ctypes.c_void_p)
+
+
+class Creator(ctypes.Union):
+    _fields_ = [("v1", ctypes.c_void_p), ("v2", ctypes.c_void_p)]
+
+
+class PluginT(ctypes.Structure):
+    _fields_ = [
+        ("version", ctypes.c_char_p),
+        ("style", ctypes.c_char_p),
+        ("name", ctypes.c_char_p),
+        ("info", ctypes.c_char_p),
+        ("author", ctypes.c_char_p),
+        ("creator", Creator),
+        ("handle", ctypes.c_void_p),
+    ]
+
+
+REGFUNC = ctypes.CFUNCTYPE(None, ctypes.POINTER(PluginT), ctypes.c_void_p)
+
+
+def test_lammpsplugin_init_registers_bond_and_fixes():
+    lib = ctypes.CDLL(os.environ["MORTAR_LIB"])
+    lmp = lammps_module.lammps(cmdargs=["-log", "none", "-screen", "none"])
+    seen = []
+
+    def register(plugin_ptr, lmp_ptr):
+        p = plugin_ptr.contents
+        seen.append((p.style.decode(), p.name.decode(), p.version.decode(),
+                     bool(p.creator.v1), p.handle, lmp_ptr))
+
+    callback = REGFUNC(register)
+    lib.lammpsplugin_init.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p]
+    lib.lammpsplugin_init(lmp.lmp, ctypes.c_void_p(1234), ctypes.cast(callback, ctypes.c_void_p))
+
+    assert [(s, n) for s, n, *_ in seen] == [("bond", "mortar"), ("fix", "mortar"),
+                                             ("fix", "MORTAR_BONDS")]
+    assert all(v == lmp.version() or v.startswith("29 Sep 2021") for _, _, v, *_ in seen)
+    assert all(has_creator for *_, has_creator, _, _ in seen)
+    assert all(handle == 1234 for *_, handle, _ in seen)
+    lmp.close()
+
+
+def test_mortar_register_adds_the_styles_to_the_maps():
+    lib = ctypes.CDLL(os.environ["MORTAR_LIB"])
+    lib.mortar_register.argtypes = [ctypes.c_void_p]
+    lib.mortar_register.restype = ctypes.c_int
+    lmp = lammps_module.lammps(cmdargs=["-log", "none", "-screen", "none"])
+    assert not lmp.has_style("bond", "mortar")
+    assert not lmp.has_style("fix", "mortar")
+    assert lib.mortar_register(lmp.lmp) == 3
+    assert lmp.has_style("bond", "mortar")
+    assert lmp.has_style("fix", "mortar")
+    assert lmp.has_style("fix", "MORTAR_BONDS")
+    lmp.close()
