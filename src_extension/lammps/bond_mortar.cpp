@@ -390,9 +390,14 @@ void BondMortar::tally(int i, int j, int nlocal, double ebond, const mortar::Res
 
 /* ---------------------------------------------------------------------- */
 
+/* LAMMPS sizes the ghost cutoff from 1.5 x this value + skin, a margin
+   meant for angles and dihedrals; a mortar bond only needs its partner
+   within r0 + skin, so report 2/3 of the largest r0 seen. */
+
 double BondMortar::equilibrium_distance(int type)
 {
-  return (allocated && type < static_cast<int>(r0_max.size())) ? r0_max[type] : 0.0;
+  if (!allocated || type >= static_cast<int>(r0_max.size())) return 0.0;
+  return r0_max[type] / 1.5;
 }
 
 void BondMortar::write_restart(FILE *fp)
