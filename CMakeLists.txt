@@ -31,7 +31,9 @@ add_library(mortar SHARED
 target_include_directories(mortar PUBLIC ${LAMMPS_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/src_extension/lammps)
 target_compile_definitions(mortar PUBLIC LAMMPS_SMALLBIG)
 target_link_libraries(mortar PUBLIC mortar_law ${LAMMPS_LIBRARY} MPI::MPI_CXX)
-target_compile_options(mortar PRIVATE -Wall -Wextra -Wno-unused-parameter)
+# -fno-math-errno: sqrt need not set errno, so it stays one instruction;
+# results are unchanged (no fast-math).
+target_compile_options(mortar PRIVATE -Wall -Wextra -Wno-unused-parameter -fno-math-errno)
 
 add_executable(lmp-mortar src_extension/lammps/main.cpp)
 target_link_libraries(lmp-mortar PRIVATE mortar)
