@@ -296,7 +296,8 @@ template <bool DAMPED, bool PERBOND, bool EVFLAG> void BondMortar::eval()
   int *bondlist = neighbor->nbondlist ? neighbor->bondlist[0] : nullptr;    // rows of 3
   const int nbondlist = neighbor->nbondlist;
   const int nlocal = atom->nlocal;
-  const double dt = update->dt;
+  // Setup recomputes forces at a step already taken: no new displacement.
+  const double dt = update->setupflag ? 0.0 : update->dt;
   double *__restrict us = us_.data();
   const double *kn_type = kn.data(), *ks_type = ks.data();
   const mortar::Strength *strength_type = strength.data();
@@ -365,9 +366,9 @@ void BondMortar::tally(int i, int j, int nlocal, double ebond, const mortar::Res
 {
   if (eflag_either) {
     if (eflag_global) energy += ebond;
-    if (eflag_atom) {
-      if (i < nlocal) eatom[i] += 0.5 * ebond;
-      if (j < nlocal) eatom[j] += 0.5 * ebond;
+    if (eflag_atom) {    // ghost halves are summed back by the reverse communication
+      eatom[i] += 0.5 * ebond;
+      eatom[j] += 0.5 * ebond;
     }
   }
   if (vflag_either) {
