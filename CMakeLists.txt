@@ -42,6 +42,12 @@ set_target_properties(lmp-mortar PROPERTIES BUILD_RPATH "${CMAKE_CURRENT_BINARY_
 include(GNUInstallDirs)
 install(TARGETS mortar lmp-mortar)
 
+# LIGGGHTS adapter (Debian's liggghts + libliggghts-dev), built when present.
+option(MORTAR_LIGGGHTS "Build the LIGGGHTS adapter when LIGGGHTS is installed" ON)
+if(MORTAR_LIGGGHTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src_extension/liggghts/CMakeLists.txt)
+  add_subdirectory(src_extension/liggghts)
+endif()
+
 option(MORTAR_TESTS "Build and register the tests" ON)
 if(MORTAR_TESTS)
   enable_testing()

@@ -19,3 +19,16 @@ foreach(test_file ${MORTAR_PYTESTS})
     ENVIRONMENT "MORTAR_LMP=$<TARGET_FILE:lmp-mortar>;MORTAR_LIB=$<TARGET_FILE:mortar>;MORTAR_ROOT=${PROJECT_SOURCE_DIR};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;OMP_NUM_THREADS=1"
     TIMEOUT 600)
 endforeach()
+
+# LIGGGHTS tests, when the adapter is built.
+if(TARGET liggghts-mortar)
+  file(GLOB MORTAR_LIGGGHTS_PYTESTS ${CMAKE_CURRENT_SOURCE_DIR}/liggghts/test_*.py)
+  foreach(test_file ${MORTAR_LIGGGHTS_PYTESTS})
+    get_filename_component(test_name ${test_file} NAME_WE)
+    add_test(NAME liggghts.${test_name}
+             COMMAND ${MORTAR_PYTHON} -m pytest -q -p no:cacheprovider ${test_file})
+    set_tests_properties(liggghts.${test_name} PROPERTIES
+      ENVIRONMENT "MORTAR_LIGGGHTS=$<TARGET_FILE:liggghts-mortar>;MORTAR_LMP=$<TARGET_FILE:lmp-mortar>;MORTAR_ROOT=${PROJECT_SOURCE_DIR};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;OMP_NUM_THREADS=1"
+      TIMEOUT 900)
+  endforeach()
+endif()

@@ -11,6 +11,7 @@ PACKAGES=(
   cmake g++ make pkg-config libgtest-dev googletest
   python3 python3-lammps python3-numpy python3-matplotlib python3-mdanalysis
   python3-pytest python3-tqdm python3-networkx ffmpeg dpkg-dev
+  liggghts libliggghts-dev
 )
 
 need_install=0
