@@ -335,6 +335,7 @@ template <bool DAMPED, bool PERBOND, bool EVFLAG> void BondMortar::eval()
     const mortar::Result r =
         mortar::evaluate_at<DAMPED>(q, fraction[n], s, k, strength_type[type], dt);
     us[n] = s.us;
+    if (!std::isfinite(r.fn + r.fs)) report_nonfinite(i3 / 3, j3 / 3, r0[n], s.us);
 
     if (r.failure != mortar::Failure::none) {
       const int i = i3 / 3, j = j3 / 3;
@@ -356,6 +357,21 @@ template <bool DAMPED, bool PERBOND, bool EVFLAG> void BondMortar::eval()
 
     if (EVFLAG) tally(i3 / 3, j3 / 3, nlocal, r.energy, r, -q.dx, -q.dy);
   }
+}
+
+/* A NaN or infinite bond force would spread silently through the system:
+   stop with the two atoms, their positions and the bond's state. */
+
+void BondMortar::report_nonfinite(int i, int j, double r0, double us)
+{
+  double **x = atom->x, **v = atom->v;
+  error->one(FLERR,
+             "bond_style mortar: non-finite force in bond {}-{} at step {}: x{} = ({}, {}), "
+             "x{} = ({}, {}), v{} = ({}, {}), v{} = ({}, {}), r0 = {}, us = {}; the time step "
+             "may be too large or the particles coincide",
+             atom->tag[i], atom->tag[j], update->ntimestep, atom->tag[i], x[i][0], x[i][1],
+             atom->tag[j], x[j][0], x[j][1], atom->tag[i], v[i][0], v[i][1], atom->tag[j],
+             v[j][0], v[j][1], r0, us);
 }
 
 /* Energy and virial of a non-central pair force (fx, fy) on i, with

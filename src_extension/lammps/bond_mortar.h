@@ -71,6 +71,7 @@ class BondMortar : public Bond {
   template <bool DAMPED, bool PERBOND, bool EVFLAG> void eval();
   void tally(int i, int j, int nlocal, double energy, const mortar::Result &r, double delx,
              double dely);
+  void report_nonfinite(int i, int j, double r0, double us);
   bool parse_strength(const char *keyword, const char *value, double &out);
 };
 

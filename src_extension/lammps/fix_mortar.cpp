@@ -26,7 +26,7 @@ static constexpr int BREAK_COLUMNS = 9;
 
 FixMortar::FixMortar(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), history_stale(false), history_(nullptr), width(0), dtcheck(DtCheck::warn), log_file(nullptr),
-    breaks_every(0), bonds_every(0), broken_tension(0), broken_shear(0), local_rows(nullptr),
+    breaks_every(0), bonds_every(0), check_every(100), broken_tension(0), broken_shear(0), local_rows(nullptr),
     max_local_rows(0), coordination(nullptr), max_coordination(0), dtcrit_step(-1),
     dtcrit_value(0.0)
 {
@@ -63,9 +63,14 @@ FixMortar::FixMortar(LAMMPS *lmp, int narg, char **arg) :
         error->all(FLERR, "fix {} mortar: {} needs a positive number of steps, got {}", id, key,
                    val);
       (strcmp(key, "breaks") == 0 ? breaks_every : bonds_every) = every;
+    } else if (strcmp(key, "check") == 0) {
+      check_every = utils::inumeric(FLERR, val, false, lmp);
+      if (check_every < 0)
+        error->all(FLERR, "fix {} mortar: check needs a number of steps >= 0 (0 = off), got {}",
+                   id, val);
     } else
       error->all(FLERR, "fix {} mortar: unknown keyword '{}' (expected dtcheck, log, append, "
-                        "breaks, bonds)", id, key);
+                        "breaks, bonds, check)", id, key);
   }
 
   restart_global = 1;
@@ -156,6 +161,7 @@ void FixMortar::min_setup(int vflag)
 
 void FixMortar::end_of_step()
 {
+  if (check_every > 0 && update->ntimestep % check_every == 0) check_finite();
   process_breaks();
   if (breaks_every > 0 && update->ntimestep % breaks_every == 0) refresh_local_array();
 }
@@ -163,6 +169,25 @@ void FixMortar::end_of_step()
 void FixMortar::min_post_force(int)
 {
   process_breaks();
+}
+
+/* Stop at the first atom whose position, velocity, force, angular velocity
+   or torque is NaN or infinite, naming it, rather than carry on silently. */
+
+void FixMortar::check_finite()
+{
+  const int nlocal = atom->nlocal;
+  double **arrays[5] = {atom->x, atom->v, atom->f, atom->omega, atom->torque};
+  const char *names[5] = {"position", "velocity", "force", "angular velocity", "torque"};
+  for (int i = 0; i < nlocal; i++)
+    for (int a = 0; a < 5; a++) {
+      const double *q = arrays[a][i];
+      if (std::isfinite(q[0] + q[1] + q[2])) continue;
+      error->one(FLERR,
+                 "fix {} mortar: atom {} has a non-finite {} ({}, {}, {}) at step {}; the time "
+                 "step may be too large (critical {:.6g}) or a force diverged",
+                 id, atom->tag[i], names[a], q[0], q[1], q[2], update->ntimestep, dtcrit_value);
+    }
 }
 
 /* ---------------------------------------------------------------------- */

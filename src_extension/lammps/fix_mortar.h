@@ -78,6 +78,8 @@ class FixMortar : public Fix {
   std::string log_path;
   FILE *log_file;
   int breaks_every, bonds_every;
+  int check_every;    // steps between checks for non-finite atom state (0 = off)
+  void check_finite();
 
   struct BreakRecord {
     bigint step;
