@@ -1,0 +1,1013 @@
+/* fix mortar for LIGGGHTS: see fix_mortar_liggghts.h and docs/liggghts.md. */
+
+#include "fix_mortar_liggghts.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "force.h"
+#include "group.h"
+#include "memory.h"
+#include "modify.h"
+#include "neighbor.h"
+#include "update.h"
+
+#include <mpi.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdarg>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+namespace mortar_liggghts {
+
+static const int BREAK_COLUMNS = 9;
+
+static std::string format(const char *fmt, ...)
+{
+  char buf[1024];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(buf, sizeof(buf), fmt, ap);
+  va_end(ap);
+  return std::string(buf);
+}
+
+/* ---------------------------------------------------------------------- */
+
+FixMortar::FixMortar(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), nbondtypes(1), nbond_(NULL), bonds_(NULL), maxbond(1), nmax_(0),
+    reach_(0.0), fbuf(NULL), maxfbuf(0), coordination(NULL), maxcoord(0), commflag(COMM_FORCE),
+    energy_(0.0), energy_step(-1), dtcheck(DtCheck::warn), log_file(NULL), breaks_every(0),
+    bonds_every(0), broken_tension(0), broken_shear(0), local_rows(NULL), max_local_rows(0),
+    dtcrit_step(-1), dtcrit_value(0.0)
+{
+  if (igroup != 0)
+    fail_all(format("fix %s mortar: the group must be 'all' (the fix holds every mortar bond), "
+                    "got '%s'", id, arg[1]));
+  for (int i = 0; i < modify->nfix; i++)
+    if (modify->fix[i] && strcmp(modify->fix[i]->style, "mortar") == 0 &&
+        strcmp(modify->fix[i]->id, id) != 0)
+      fail_all(format("fix %s mortar: fix mortar is already defined (ID %s); define it once", id,
+                      modify->fix[i]->id));
+  if (domain->dimension != 2)
+    fail_all(format("fix %s mortar is 2D only (dimension 2); this input is 3D", id));
+  if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
+    fail_all(format("fix %s mortar requires per-atom radius, mass, omega and torque: use "
+                    "'atom_style sphere' (or granular)", id));
+  if (atom->map_style == 0)
+    fail_all(format("fix %s mortar requires an atom map to find bond partners: add "
+                    "'atom_modify map array' before the box is created", id));
+
+  bool append = false;
+  for (int iarg = 3; iarg < narg; iarg += 2) {
+    if (iarg + 1 >= narg)
+      fail_all(format("fix %s mortar: keyword '%s' needs a value", id, arg[iarg]));
+    const char *key = arg[iarg], *val = arg[iarg + 1];
+    if (strcmp(key, "bondtypes") == 0) {
+      char *end = NULL;
+      const long n = strtol(val, &end, 10);
+      if (*end != '\0' || n < 1 || n > 1000)
+        fail_all(format("fix %s mortar: bondtypes must be an integer from 1 to 1000, got '%s'", id,
+                        val));
+      nbondtypes = static_cast<int>(n);
+    } else if (strcmp(key, "dtcheck") == 0) {
+      if (strcmp(val, "warn") == 0) dtcheck = DtCheck::warn;
+      else if (strcmp(val, "error") == 0) dtcheck = DtCheck::error;
+      else if (strcmp(val, "off") == 0) dtcheck = DtCheck::off;
+      else fail_all(format("fix %s mortar: dtcheck must be warn, error or off, got '%s'", id, val));
+    } else if (strcmp(key, "log") == 0) {
+      log_path = val;
+    } else if (strcmp(key, "append") == 0) {
+      if (strcmp(val, "yes") == 0) append = true;
+      else if (strcmp(val, "no") == 0) append = false;
+      else fail_all(format("fix %s mortar: append must be yes or no, got '%s'", id, val));
+    } else if (strcmp(key, "breaks") == 0 || strcmp(key, "bonds") == 0) {
+      char *end = NULL;
+      const long every = strtol(val, &end, 10);
+      if (*end != '\0' || every <= 0 || every > 1000000000L)
+        fail_all(format("fix %s mortar: %s needs a positive number of steps, got '%s'", id, key,
+                        val));
+      (strcmp(key, "breaks") == 0 ? breaks_every : bonds_every) = static_cast<int>(every);
+    } else
+      fail_all(format("fix %s mortar: unknown keyword '%s' (expected bondtypes, dtcheck, log, "
+                      "append, breaks, bonds; bond coefficients and bond creation go in "
+                      "'fix_modify %s bond_coeff ...' and 'fix_modify %s create_bonds ...')",
+                      id, key, id, id));
+  }
+  coeff.assign(nbondtypes + 1, Coeff());
+
+  restart_global = 1;
+  restart_peratom = 1;
+  create_attribute = 1;
+  scalar_flag = 1;
+  extscalar = 1;
+  vector_flag = 1;
+  size_vector = 5;
+  global_freq = 1;
+  extvector = 0;
+  virial_flag = 1;
+  nevery = 1;
+  comm_forward = 1;
+  comm_reverse = 3;
+  if (breaks_every > 0) {
+    local_flag = 1;
+    size_local_cols = BREAK_COLUMNS;
+    size_local_rows = 0;
+    local_freq = breaks_every;
+  }
+
+  grow_arrays(atom->nmax);
+  atom->add_callback(0);    // grow
+  atom->add_callback(1);    // restart
+  for (int i = 0; i < atom->nmax; i++) set_arrays(i);
+  comm->maxexchange_fix = std::max(comm->maxexchange_fix, 1 + maxbond * NSLOT);
+
+  if (!log_path.empty() && comm->me == 0) {
+    log_file = fopen(log_path.c_str(), append ? "a" : "w");
+    if (!log_file)
+      fail_one(format("fix %s mortar: cannot open breakage log '%s': %s", id, log_path.c_str(),
+                      strerror(errno)));
+    if (!append) fputs("# step id1 id2 x y mode fn fs type\n", log_file);
+  }
+}
+
+FixMortar::~FixMortar()
+{
+  atom->delete_callback(id, 0);
+  atom->delete_callback(id, 1);
+  memory->destroy(nbond_);
+  memory->destroy(bonds_);
+  memory->destroy(fbuf);
+  memory->destroy(coordination);
+  memory->destroy(local_rows);
+  if (log_file) fclose(log_file);
+}
+
+int FixMortar::setmask()
+{
+  return POST_FORCE | END_OF_STEP | MIN_POST_FORCE | THERMO_ENERGY;
+}
+
+void FixMortar::post_create()
+{
+  if (bonds_every <= 0) return;
+  const std::string fid = std::string(id) + "_bonds";
+  if (modify->find_fix(fid.c_str()) >= 0) return;
+  const std::string every = format("%d", bonds_every);
+  char *args[5];
+  args[0] = const_cast<char *>(fid.c_str());
+  args[1] = const_cast<char *>("all");
+  args[2] = const_cast<char *>("MORTAR_BONDS");
+  args[3] = const_cast<char *>(every.c_str());
+  args[4] = id;
+  modify->add_fix(5, args);
+}
+
+/* ---- messages ---------------------------------------------------------- */
+
+void FixMortar::message(const std::string &text) const
+{
+  if (comm->me != 0) return;
+  if (screen) fprintf(screen, "%s\n", text.c_str());
+  if (logfile) fprintf(logfile, "%s\n", text.c_str());
+}
+
+void FixMortar::fail_all(const std::string &text)
+{
+  error->all(FLERR, text.c_str());
+  std::abort();    // not reached: Error::all ends the run
+}
+
+void FixMortar::fail_one(const std::string &text)
+{
+  error->one(FLERR, text.c_str());
+  std::abort();
+}
+
+/* ---- fix_modify: bond_coeff, create_bonds ------------------------------ */
+
+int FixMortar::modify_param(int narg, char **arg)
+{
+  if (strcmp(arg[0], "bond_coeff") == 0) {
+    parse_bond_coeff(narg - 1, &arg[1]);
+    return narg;
+  }
+  if (strcmp(arg[0], "create_bonds") == 0) {
+    add_create_request(narg - 1, &arg[1]);
+    return 7;
+  }
+  fail_all(format("fix_modify %s: unknown keyword '%s' (fix mortar accepts 'bond_coeff N "
+                  "keyword value ...', 'create_bonds many G1 G2 type rmin rmax' and 'energy "
+                  "yes/no')", id, arg[0]));
+  return 0;
+}
+
+static bool parse_number(const char *text, double &out)
+{
+  char *end = NULL;
+  errno = 0;
+  out = strtod(text, &end);
+  return end != text && *end == '\0';
+}
+
+/* bond_coeff N keyword value ...  (the keywords of LAMMPS's bond_coeff mortar) */
+
+void FixMortar::parse_bond_coeff(int narg, char **arg)
+{
+  if (narg < 3 || narg % 2 == 0)
+    fail_all(format("fix_modify %s bond_coeff: expected 'N keyword value ...', got %d arguments",
+                    id, narg));
+  int ilo, ihi;
+  force->bounds(arg[0], nbondtypes, ilo, ihi);
+  if (ilo < 1 || ihi > nbondtypes || ilo > ihi)
+    fail_all(format("fix_modify %s bond_coeff: bond type '%s' is not in 1..%d (set the number "
+                    "of types with the fix's bondtypes keyword)", id, arg[0], nbondtypes));
+
+  double kn = -1, ks = -1, vp = -1, vs = -1, damp = 0.0;
+  mortar::Strength s;
+  for (int iarg = 1; iarg < narg; iarg += 2) {
+    const char *key = arg[iarg], *val = arg[iarg + 1];
+    double v = 0.0;
+    const bool is_inf = strcmp(val, "inf") == 0 || strcmp(val, "INF") == 0;
+    const bool numeric = is_inf || parse_number(val, v);
+    if (is_inf) v = mortar::kInfinity;
+    if (!numeric)
+      fail_all(format("fix_modify %s bond_coeff: value of %s must be a number, got '%s'", id, key,
+                      val));
+    const bool positive = v > 0.0 && std::isfinite(v);
+    if (strcmp(key, "kn") == 0 || strcmp(key, "ks") == 0 || strcmp(key, "vp") == 0 ||
+        strcmp(key, "vs") == 0) {
+      if (!positive)
+        fail_all(format("fix_modify %s bond_coeff: %s must be a finite number > 0, got %s", id,
+                        key, val));
+      (strcmp(key, "kn") == 0 ? kn : strcmp(key, "ks") == 0 ? ks : strcmp(key, "vp") == 0 ? vp : vs) = v;
+    } else if (strcmp(key, "tension") == 0 || strcmp(key, "cohesion") == 0) {
+      if (!(v >= 0.0))
+        fail_all(format("fix_modify %s bond_coeff: %s must be >= 0 or inf, got %s", id, key, val));
+      (strcmp(key, "tension") == 0 ? s.tension : s.cohesion) = v;
+    } else if (strcmp(key, "friction") == 0 || strcmp(key, "damp") == 0) {
+      if (!(v >= 0.0) || !std::isfinite(v))
+        fail_all(format("fix_modify %s bond_coeff: %s must be a finite number >= 0, got %s", id,
+                        key, val));
+      (strcmp(key, "friction") == 0 ? s.friction : damp) = v;
+    } else
+      fail_all(format("fix_modify %s bond_coeff: unknown keyword '%s' (expected kn ks vp vs "
+                      "tension cohesion friction damp)", id, key));
+  }
+  const bool springs = kn > 0 || ks > 0;
+  const bool speeds = vp > 0 || vs > 0;
+  if (springs && speeds)
+    fail_all(format("fix_modify %s bond_coeff: give either 'kn K ks K' or 'vp V vs V', not both",
+                    id));
+  if (springs && (kn < 0 || ks < 0))
+    fail_all(format("fix_modify %s bond_coeff: kn and ks must be given together", id));
+  if (speeds && (vp < 0 || vs < 0))
+    fail_all(format("fix_modify %s bond_coeff: vp and vs must be given together", id));
+  if (!springs && !speeds)
+    fail_all(format("fix_modify %s bond_coeff: a stiffness pair is required: 'kn K ks K' or "
+                    "'vp V vs V'", id));
+  for (int t = ilo; t <= ihi; t++) {
+    Coeff &c = coeff[t];
+    c.set = true;
+    c.speeds = speeds;
+    c.kn = springs ? kn : 0.0;
+    c.ks = springs ? ks : 0.0;
+    c.vp = speeds ? vp : 0.0;
+    c.vs = speeds ? vs : 0.0;
+    c.damp = damp;
+    c.strength = s;
+  }
+}
+
+/* create_bonds many G1 G2 type rmin rmax (as LAMMPS's create_bonds many),
+   carried out at the next setup, when the ghost atoms are in place. */
+
+void FixMortar::add_create_request(int narg, char **arg)
+{
+  if (narg < 6 || strcmp(arg[0], "many") != 0)
+    fail_all(format("fix_modify %s create_bonds: expected 'create_bonds many G1 G2 type rmin "
+                    "rmax'", id));
+  const int g1 = group->find(arg[1]), g2 = group->find(arg[2]);
+  if (g1 < 0) fail_all(format("fix_modify %s create_bonds: no group '%s'", id, arg[1]));
+  if (g2 < 0) fail_all(format("fix_modify %s create_bonds: no group '%s'", id, arg[2]));
+  char *end = NULL;
+  const long type = strtol(arg[3], &end, 10);
+  if (*end != '\0' || type < 1 || type > nbondtypes)
+    fail_all(format("fix_modify %s create_bonds: bond type must be in 1..%d, got '%s'", id,
+                    nbondtypes, arg[3]));
+  double rmin, rmax;
+  if (!parse_number(arg[4], rmin) || !parse_number(arg[5], rmax) || !(rmin >= 0.0) ||
+      !(rmax > rmin) || !std::isfinite(rmax))
+    fail_all(format("fix_modify %s create_bonds: need 0 <= rmin < rmax (finite), got %s %s", id,
+                    arg[4], arg[5]));
+  CreateRequest r;
+  r.group1bit = group->bitmask[g1];
+  r.group2bit = group->bitmask[g2];
+  r.type = static_cast<int>(type);
+  r.rmin = rmin;
+  r.rmax = rmax;
+  r.group1 = arg[1];
+  r.group2 = arg[2];
+  requests.push_back(r);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixMortar::init()
+{
+  if (!comm->ghost_velocity)
+    fail_all(format("fix %s mortar requires ghost velocities: use 'communicate single vel yes'",
+                    id));
+  std::string missing;
+  for (int t = 1; t <= nbondtypes; t++)
+    if (!coeff[t].set) missing += format(" %d", t);
+  if (!missing.empty())
+    fail_all(format("fix %s mortar: no coefficients for bond type(s)%s: add 'fix_modify %s "
+                    "bond_coeff N kn K ks K ...' (or vp V vs V) for every type", id,
+                    missing.c_str(), id));
+  int count = 0;
+  for (int i = 0; i < modify->nfix; i++)
+    if (strcmp(modify->fix[i]->style, "mortar") == 0) count++;
+  if (count > 1) fail_all(format("fix %s mortar: fix mortar is defined %d times", id, count));
+
+  // longest bond the ghost shell must cover: 1.5 x the longest bond length
+  // (existing or requested), the margin LAMMPS gives bonds too
+  double lmax = 0.0;
+  for (int i = 0; i < atom->nlocal; i++)
+    for (int m = 0; m < nbond_[i]; m++) lmax = std::max(lmax, bonds_[i][m * NSLOT + R0]);
+  for (size_t r = 0; r < requests.size(); r++) lmax = std::max(lmax, requests[r].rmax);
+  double all = 0.0;
+  MPI_Allreduce(&lmax, &all, 1, MPI_DOUBLE, MPI_MAX, world);
+  reach_ = 1.5 * all;
+}
+
+/* LIGGGHTS's granular ghost optimisation sends an atom across a sub-domain
+   face when it is within cutghost/2 + skin/2 + its radius of it, so
+   2 x reach guarantees every partner within `reach` of a local atom. */
+
+double FixMortar::extend_cut_ghost()
+{
+  return 2.0 * reach_;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixMortar::setup(int vflag)
+{
+  if (!requests.empty()) {
+    create_bonds();
+    requests.clear();
+  }
+  compute_bonds(true, vflag);
+  process_breaks();
+  if (breaks_every > 0 && update->ntimestep % breaks_every == 0) refresh_local_array();
+  check_timestep();
+}
+
+void FixMortar::min_setup(int vflag)
+{
+  setup(vflag);
+}
+
+void FixMortar::post_force(int vflag)
+{
+  compute_bonds(false, vflag);
+}
+
+void FixMortar::min_post_force(int vflag)
+{
+  compute_bonds(false, vflag);
+  process_breaks();
+}
+
+void FixMortar::end_of_step()
+{
+  process_breaks();
+  if (breaks_every > 0 && update->ntimestep % breaks_every == 0) refresh_local_array();
+}
+
+/* ---- bond creation ----------------------------------------------------- */
+
+void FixMortar::create_bonds()
+{
+  const int nlocal = atom->nlocal, nall = atom->nlocal + atom->nghost;
+  double **x = atom->x;
+  double *radius = atom->radius;
+  int *tag = atom->tag;
+  int *mask = atom->mask;
+
+  for (size_t ir = 0; ir < requests.size(); ir++) {
+    const CreateRequest &req = requests[ir];
+    const double rminsq = req.rmin * req.rmin, rmaxsq = req.rmax * req.rmax;
+
+    // 2D cells of size rmax over local + ghost atoms
+    double lo[2] = {std::numeric_limits<double>::max(), std::numeric_limits<double>::max()};
+    double hi[2] = {-lo[0], -lo[1]};
+    for (int i = 0; i < nall; i++)
+      for (int d = 0; d < 2; d++) {
+        lo[d] = std::min(lo[d], x[i][d]);
+        hi[d] = std::max(hi[d], x[i][d]);
+      }
+    double cell = req.rmax;
+    int nb[2] = {1, 1};
+    if (nall > 0) {
+      for (;;) {
+        for (int d = 0; d < 2; d++)
+          nb[d] = std::max(1, static_cast<int>((hi[d] - lo[d]) / cell) + 1);
+        if (static_cast<double>(nb[0]) * nb[1] <= 4.0 * nall + 1024.0) break;
+        cell *= 2.0;
+      }
+    }
+    std::vector<int> head(static_cast<size_t>(nb[0]) * nb[1], -1), next(nall, -1);
+    std::vector<int> cx(nall), cy(nall);
+    for (int i = nall - 1; i >= 0; i--) {
+      cx[i] = std::min(nb[0] - 1, static_cast<int>((x[i][0] - lo[0]) / cell));
+      cy[i] = std::min(nb[1] - 1, static_cast<int>((x[i][1] - lo[1]) / cell));
+      const size_t c = static_cast<size_t>(cy[i]) * nb[0] + cx[i];
+      next[i] = head[c];
+      head[c] = i;
+    }
+
+    std::vector<std::vector<int> > found(nlocal);
+    for (int i = 0; i < nlocal; i++) {
+      if (!(mask[i] & (req.group1bit | req.group2bit))) continue;
+      for (int ky = std::max(0, cy[i] - 1); ky <= std::min(nb[1] - 1, cy[i] + 1); ky++)
+        for (int kx = std::max(0, cx[i] - 1); kx <= std::min(nb[0] - 1, cx[i] + 1); kx++)
+          for (int j = head[static_cast<size_t>(ky) * nb[0] + kx]; j >= 0; j = next[j]) {
+            if (tag[i] >= tag[j]) continue;    // the smaller ID holds the bond
+            // distance as LAMMPS's create_bonds computes it (same on every rank)
+            const double delx = x[i][0] - x[j][0], dely = x[i][1] - x[j][1];
+            const double rsq = delx * delx + dely * dely;
+            if (rsq < rminsq || rsq > rmaxsq) continue;
+            const bool match = ((mask[i] & req.group1bit) && (mask[j] & req.group2bit)) ||
+                               ((mask[i] & req.group2bit) && (mask[j] & req.group1bit));
+            if (!match) continue;
+            bool dup = false;
+            for (int m = 0; m < nbond_[i] && !dup; m++)
+              if (static_cast<int>(bonds_[i][m * NSLOT + PARTNER]) == tag[j]) dup = true;
+            for (size_t k = 0; k < found[i].size() && !dup; k++)
+              if (found[i][k] == tag[j]) dup = true;
+            if (!dup) found[i].push_back(tag[j]);
+          }
+    }
+
+    int need = 0;
+    bigint mine = 0, total = 0;
+    for (int i = 0; i < nlocal; i++) {
+      need = std::max(need, nbond_[i] + static_cast<int>(found[i].size()));
+      mine += static_cast<bigint>(found[i].size());
+    }
+    int need_all = 0;
+    MPI_Allreduce(&need, &need_all, 1, MPI_INT, MPI_MAX, world);
+    if (need_all > maxbond) grow_slots(need_all);
+    x = atom->x;
+
+    for (int i = 0; i < nlocal; i++) {
+      // partners in ID order, so that the bond order does not depend on the ranks
+      std::sort(found[i].begin(), found[i].end());
+      for (size_t k = 0; k < found[i].size(); k++) {
+        int j = atom->map(found[i][k]);
+        j = domain->closest_image(i, j);
+        const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1];
+        const double r0 = sqrt(dx * dx + dy * dy);
+        if (!(r0 > 1e-12 * (radius[i] + radius[j])))
+          fail_one(format("fix %s mortar: atoms %d and %d coincide (r0 = %g); a bond needs "
+                          "distinct centres", id, tag[i], tag[j], r0));
+        double *b = bonds_[i] + nbond_[i] * NSLOT;
+        b[PARTNER] = static_cast<double>(found[i][k]);
+        b[TYPE] = static_cast<double>(req.type);
+        b[R0] = r0;
+        b[US] = 0.0;
+        nbond_[i]++;
+      }
+    }
+    MPI_Allreduce(&mine, &total, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+    message(format("fix %s mortar: created %lld bonds of type %d between groups %s and %s, "
+                   "%g <= r <= %g", id, static_cast<long long>(total), req.type,
+                   req.group1.c_str(), req.group2.c_str(), req.rmin, req.rmax));
+  }
+}
+
+void FixMortar::grow_slots(int newmax)
+{
+  double **fresh = NULL;
+  memory->create(fresh, std::max(1, nmax_), newmax * NSLOT, "mortar:bonds");
+  for (int i = 0; i < atom->nlocal; i++)
+    memcpy(fresh[i], bonds_[i], sizeof(double) * nbond_[i] * NSLOT);
+  memory->destroy(bonds_);
+  bonds_ = fresh;
+  maxbond = newmax;
+  comm->maxexchange_fix = std::max(comm->maxexchange_fix, 1 + maxbond * NSLOT);
+}
+
+/* ---- forces ------------------------------------------------------------ */
+
+mortar::Springs FixMortar::springs_of(int type, double mi, double mj, double r0) const
+{
+  const Coeff &c = coeff[type];
+  mortar::Springs k;
+  if (c.speeds) {
+    k.kn = mortar::stiffness_from_speed(c.vp, mi, mj, r0);
+    k.ks = mortar::stiffness_from_speed(c.vs, mi, mj, r0);
+  } else {
+    k.kn = c.kn;
+    k.ks = c.ks;
+  }
+  if (c.damp > 0.0) {
+    k.cn = mortar::dashpot(c.damp, k.kn, mi, mj);
+    k.cs = mortar::dashpot(c.damp, k.ks, mi, mj);
+  }
+  return k;
+}
+
+void FixMortar::compute_bonds(bool setup_call, int vflag)
+{
+  if (vflag) v_setup(vflag);
+  else evflag = 0;
+
+  const int nall = atom->nlocal + atom->nghost;
+  if (atom->nmax > maxfbuf) {
+    maxfbuf = atom->nmax;
+    memory->destroy(fbuf);
+    memory->create(fbuf, maxfbuf, 3, "mortar:fbuf");
+  }
+  if (nall > 0) memset(&fbuf[0][0], 0, sizeof(double) * 3 * nall);
+
+  // setup recomputes forces at a step already taken: no new displacement
+  const double dt = (setup_call || update->setupflag) ? 0.0 : update->dt;
+  bool damped = false;
+  for (int t = 1; t <= nbondtypes; t++)
+    if (coeff[t].damp > 0.0) damped = true;
+  energy_ = 0.0;
+  if (damped) eval_bonds<true>(dt, vflag);
+  else eval_bonds<false>(dt, vflag);
+
+  commflag = COMM_FORCE;
+  comm->reverse_comm_fix(this);
+
+  double **f = atom->f, **torque = atom->torque;
+  const int nlocal = atom->nlocal;
+  for (int i = 0; i < nlocal; i++) {
+    f[i][0] += fbuf[i][0];
+    f[i][1] += fbuf[i][1];
+    torque[i][2] += fbuf[i][2];
+  }
+  energy_step = update->ntimestep;
+}
+
+template <bool DAMPED> void FixMortar::eval_bonds(double dt, int vflag)
+{
+  double **x = atom->x, **v = atom->v, **omega = atom->omega;
+  double *radius = atom->radius, *rmass = atom->rmass;
+  int *tag = atom->tag;
+  const int nlocal = atom->nlocal;
+  const bool tally = vflag && vflag_global;
+
+  for (int i = 0; i < nlocal; i++) {
+    int m = 0;
+    while (m < nbond_[i]) {
+      double *b = bonds_[i] + m * NSLOT;
+      const int partner = static_cast<int>(b[PARTNER]);
+      const int type = static_cast<int>(b[TYPE]);
+      int j = atom->map(partner);
+      if (j < 0)
+        fail_one(format("fix %s mortar: bond partner %d of atom %d is missing at step %lld: "
+                        "the bond is longer than the ghost cutoff covers (1.5 x the longest "
+                        "bond at setup = %g); give the bond a finite tension or a larger "
+                        "'communicate single cutoff'", id, partner, tag[i],
+                        static_cast<long long>(update->ntimestep), reach_));
+      j = domain->closest_image(i, j);
+
+      mortar::Kinematics q;
+      q.dx = x[j][0] - x[i][0];
+      q.dy = x[j][1] - x[i][1];
+      q.dvx = v[j][0] - v[i][0];
+      q.dvy = v[j][1] - v[i][1];
+      q.wi = omega[i][2];
+      q.wj = omega[j][2];
+      mortar::State s;
+      s.r0 = b[R0];
+      s.us = b[US];
+      const mortar::Springs k = springs_of(type, rmass[i], rmass[j], s.r0);
+      const mortar::Result r = mortar::evaluate_at<DAMPED>(
+          q, mortar::contact_fraction(radius[i], radius[j]), s, k, coeff[type].strength, dt);
+
+      if (r.failure != mortar::Failure::none) {
+        double mid[3] = {0.5 * (x[i][0] + x[j][0]), 0.5 * (x[i][1] + x[j][1]),
+                         0.5 * (x[i][2] + x[j][2])};
+        domain->remap(mid);
+        BreakRecord rec;
+        rec.step = update->ntimestep;
+        rec.id1 = tag[i];
+        rec.id2 = tag[j];
+        rec.x = mid[0];
+        rec.y = mid[1];
+        rec.mode = static_cast<int>(r.failure);
+        rec.fn = r.fn_elastic;
+        rec.fs = r.fs_elastic;
+        rec.type = type;
+        pending.push_back(rec);
+        // a broken bond is gone: the last slot moves into this one
+        const int last = nbond_[i] - 1;
+        if (m != last) memcpy(b, bonds_[i] + last * NSLOT, sizeof(double) * NSLOT);
+        nbond_[i] = last;
+        continue;
+      }
+      b[US] = s.us;
+
+      fbuf[i][0] += r.fx;
+      fbuf[i][1] += r.fy;
+      fbuf[i][2] += r.ti;
+      fbuf[j][0] -= r.fx;
+      fbuf[j][1] -= r.fy;
+      fbuf[j][2] += r.tj;
+      energy_ += r.energy;
+      if (tally) {
+        // del = x_i - x_j, as LAMMPS's bond style tallies it
+        virial[0] += -q.dx * r.fx;
+        virial[1] += -q.dy * r.fy;
+        virial[3] += -q.dx * r.fy;
+      }
+      m++;
+    }
+  }
+}
+
+/* ---- breaks ------------------------------------------------------------ */
+
+void FixMortar::process_breaks()
+{
+  bigint mine[2] = {0, 0}, all[2] = {0, 0};
+  for (size_t k = 0; k < pending.size(); k++) mine[pending[k].mode == 1 ? 0 : 1]++;
+  MPI_Allreduce(mine, all, 2, MPI_LMP_BIGINT, MPI_SUM, world);
+  if (all[0] + all[1] == 0) return;
+  broken_tension += all[0];
+  broken_shear += all[1];
+  if (!log_path.empty()) write_log(pending);
+  if (breaks_every > 0) window.insert(window.end(), pending.begin(), pending.end());
+  pending.clear();
+}
+
+void FixMortar::write_log(const std::vector<BreakRecord> &records)
+{
+  std::vector<double> packed;
+  packed.reserve(records.size() * BREAK_COLUMNS);
+  for (size_t k = 0; k < records.size(); k++) {
+    const BreakRecord &b = records[k];
+    const double row[BREAK_COLUMNS] = {(double) b.step, (double) b.id1, (double) b.id2, b.x, b.y,
+                                       (double) b.mode, b.fn, b.fs, (double) b.type};
+    packed.insert(packed.end(), row, row + BREAK_COLUMNS);
+  }
+  int count = static_cast<int>(packed.size());
+  std::vector<int> counts(comm->nprocs), offsets(comm->nprocs, 0);
+  MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, world);
+  std::vector<double> gathered(1);
+  if (comm->me == 0) {
+    for (int p = 1; p < comm->nprocs; p++) offsets[p] = offsets[p - 1] + counts[p - 1];
+    gathered.resize(std::max(1, offsets.back() + counts.back()));
+  }
+  MPI_Gatherv(packed.data(), count, MPI_DOUBLE, gathered.data(), counts.data(), offsets.data(),
+              MPI_DOUBLE, 0, world);
+  if (comm->me != 0 || !log_file) return;
+
+  // sorted by atom IDs, so that the file does not depend on the rank count
+  const int nrows = (offsets.back() + counts.back()) / BREAK_COLUMNS;
+  std::vector<int> order(nrows);
+  for (int r = 0; r < nrows; r++) order[r] = r;
+  const double *base = gathered.data();
+  std::sort(order.begin(), order.end(), [base](int a, int b) {
+    const double *ra = base + a * BREAK_COLUMNS, *rb = base + b * BREAK_COLUMNS;
+    return std::lexicographical_compare(ra, ra + 3, rb, rb + 3);
+  });
+  for (int k = 0; k < nrows; k++) {
+    const double *v = base + order[k] * BREAK_COLUMNS;
+    fprintf(log_file, "%lld %d %d %.10g %.10g %s %.10g %.10g %d\n", (long long) v[0], (int) v[1],
+            (int) v[2], v[3], v[4], v[5] == 1.0 ? "tension" : "shear", v[6], v[7], (int) v[8]);
+  }
+  fflush(log_file);
+}
+
+void FixMortar::refresh_local_array()
+{
+  const int n = static_cast<int>(window.size());
+  if (n > max_local_rows) {
+    max_local_rows = n;
+    memory->destroy(local_rows);
+    memory->create(local_rows, max_local_rows, BREAK_COLUMNS, "mortar:local_rows");
+  }
+  for (int r = 0; r < n; r++) {
+    const BreakRecord &b = window[r];
+    double *v = local_rows[r];
+    v[0] = b.step;
+    v[1] = b.id1;
+    v[2] = b.id2;
+    v[3] = b.x;
+    v[4] = b.y;
+    v[5] = b.mode;
+    v[6] = b.fn;
+    v[7] = b.fs;
+    v[8] = b.type;
+  }
+  array_local = local_rows;
+  size_local_rows = n;
+  window.clear();
+}
+
+/* ---- counts and critical time step ------------------------------------ */
+
+bigint FixMortar::count_intact() const
+{
+  bigint mine = 0, all = 0;
+  for (int i = 0; i < atom->nlocal; i++) mine += nbond_[i];
+  MPI_Allreduce(&mine, &all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  return all;
+}
+
+/* Element-by-element bound (docs/theory.md), as in the LAMMPS fix. */
+
+double FixMortar::critical_timestep()
+{
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
+  if (atom->nmax > maxcoord) {
+    maxcoord = atom->nmax;
+    memory->destroy(coordination);
+    memory->create(coordination, maxcoord, "mortar:coordination");
+  }
+  std::fill(coordination, coordination + nall, 0.0);
+  for (int i = 0; i < nlocal; i++)
+    for (int m = 0; m < nbond_[i]; m++) {
+      const int j = atom->map(static_cast<int>(bonds_[i][m * NSLOT + PARTNER]));
+      if (j < 0) continue;
+      coordination[i] += 1.0;
+      coordination[j] += 1.0;
+    }
+  commflag = COMM_COORD;
+  comm->reverse_comm_fix(this);
+  comm->forward_comm_fix(this);
+  commflag = COMM_FORCE;
+
+  double **x = atom->x;
+  double *radius = atom->radius, *rmass = atom->rmass;
+  const double inertia = 0.4;    // sphere value: smaller than a disc's, so the bound stays safe
+  double omega2 = 0.0;
+  for (int i = 0; i < nlocal; i++)
+    for (int m = 0; m < nbond_[i]; m++) {
+      const double *b = bonds_[i] + m * NSLOT;
+      int j = atom->map(static_cast<int>(b[PARTNER]));
+      if (j < 0) continue;
+      j = domain->closest_image(i, j);
+      (void) x;
+      const double r0 = b[R0];
+      if (!(r0 > 0.0)) continue;
+      const mortar::Springs k = springs_of(static_cast<int>(b[TYPE]), rmass[i], rmass[j], r0);
+      const double zi = coordination[i], zj = coordination[j];
+      const double mi = rmass[i] / zi, mj = rmass[j] / zj;
+      const double Ii = inertia * rmass[i] * radius[i] * radius[i] / zi;
+      const double Ij = inertia * rmass[j] * radius[j] * radius[j] / zj;
+      const double li = r0 * radius[i] / (radius[i] + radius[j]);
+      omega2 = std::max(omega2, mortar::max_omega_squared(k, mi, mj, Ii, Ij, li, r0 - li));
+    }
+  double all = 0.0;
+  MPI_Allreduce(&omega2, &all, 1, MPI_DOUBLE, MPI_MAX, world);
+  return all > 0.0 ? 2.0 / sqrt(all) : std::numeric_limits<double>::infinity();
+}
+
+void FixMortar::check_timestep()
+{
+  const double dtc = critical_timestep();
+  dtcrit_value = dtc;
+  dtcrit_step = update->ntimestep;
+
+  double vpmax = 0.0;
+  for (int t = 1; t <= nbondtypes; t++)
+    if (coeff[t].speeds) vpmax = std::max(vpmax, coeff[t].vp);
+  double dmin = std::numeric_limits<double>::infinity(), dmin_all;
+  for (int i = 0; i < atom->nlocal; i++) dmin = std::min(dmin, 2.0 * atom->radius[i]);
+  MPI_Allreduce(&dmin, &dmin_all, 1, MPI_DOUBLE, MPI_MIN, world);
+
+  const double dt = update->dt;
+  const bigint intact = count_intact();
+  std::string msg = format("fix %s mortar: %lld intact bonds, %lld broken; dt = %.6g, critical "
+                           "dt (stiffest bond, rotations included) = %.6g",
+                           id, (long long) intact, (long long) (broken_tension + broken_shear), dt,
+                           dtc);
+  if (vpmax > 0.0) msg += format(", seed eq. (3) Dmin/Vp = %.6g", dmin_all / vpmax);
+  message(msg);
+  if (dtcheck == DtCheck::off || !(dt > dtc)) return;
+  const std::string problem =
+      format("fix %s mortar: timestep %.6g exceeds the critical time step %.6g of the bond "
+             "network (ratio %.3g); reduce the timestep", id, dt, dtc, dt / dtc);
+  if (dtcheck == DtCheck::error) fail_all(problem);
+  if (comm->me == 0) error->warning(FLERR, problem.c_str());
+}
+
+double FixMortar::compute_scalar()
+{
+  double all = 0.0;
+  MPI_Allreduce(&energy_, &all, 1, MPI_DOUBLE, MPI_SUM, world);
+  return all;
+}
+
+double FixMortar::compute_vector(int n)
+{
+  switch (n) {
+    case 0: return static_cast<double>(count_intact());
+    case 1: return static_cast<double>(broken_tension + broken_shear);
+    case 2: return static_cast<double>(broken_tension);
+    case 3: return static_cast<double>(broken_shear);
+    case 4:
+      if (dtcrit_step != update->ntimestep) {
+        dtcrit_value = critical_timestep();
+        dtcrit_step = update->ntimestep;
+      }
+      return dtcrit_value;
+  }
+  return 0.0;
+}
+
+/* ---- per-atom bonds: grow, copy, migrate, restart ---------------------- */
+
+void FixMortar::grow_arrays(int nmax)
+{
+  if (nmax <= nmax_ && bonds_) return;
+  const int n = std::max(1, nmax);
+  memory->grow(nbond_, n, "mortar:nbond");
+  memory->grow(bonds_, n, maxbond * NSLOT, "mortar:bonds");
+  for (int i = nmax_; i < n; i++) nbond_[i] = 0;
+  nmax_ = n;
+}
+
+void FixMortar::copy_arrays(int i, int j, int)
+{
+  nbond_[j] = nbond_[i];
+  memcpy(bonds_[j], bonds_[i], sizeof(double) * nbond_[i] * NSLOT);
+}
+
+void FixMortar::set_arrays(int i)
+{
+  nbond_[i] = 0;
+}
+
+int FixMortar::pack_exchange(int i, double *buf)
+{
+  buf[0] = nbond_[i];
+  memcpy(buf + 1, bonds_[i], sizeof(double) * nbond_[i] * NSLOT);
+  return 1 + nbond_[i] * NSLOT;
+}
+
+int FixMortar::unpack_exchange(int nlocal, double *buf)
+{
+  const int n = static_cast<int>(buf[0]);
+  if (n > maxbond)
+    fail_one(format("fix %s mortar: an arriving atom has %d bonds, more than the %d slots", id, n,
+                    maxbond));
+  nbond_[nlocal] = n;
+  memcpy(bonds_[nlocal], buf + 1, sizeof(double) * n * NSLOT);
+  return 1 + n * NSLOT;
+}
+
+int FixMortar::pack_restart(int i, double *buf)
+{
+  const int n = 2 + nbond_[i] * NSLOT;
+  buf[0] = n;    // other fixes skip this record by its length
+  buf[1] = nbond_[i];
+  memcpy(buf + 2, bonds_[i], sizeof(double) * nbond_[i] * NSLOT);
+  return n;
+}
+
+void FixMortar::unpack_restart(int nlocal, int nth)
+{
+  double **extra = atom->extra;
+  int m = 0;
+  for (int k = 0; k < nth; k++) m += static_cast<int>(extra[nlocal][m]);
+  const int n = static_cast<int>(extra[nlocal][m + 1]);
+  if (n < 0 || n > maxbond || static_cast<int>(extra[nlocal][m]) != 2 + n * NSLOT)
+    fail_one(format("fix %s mortar: restart record of atom %d is not a fix mortar record "
+                    "(%d bonds, %d slots)", id, atom->tag[nlocal], n, maxbond));
+  nbond_[nlocal] = n;
+  memcpy(bonds_[nlocal], &extra[nlocal][m + 2], sizeof(double) * n * NSLOT);
+}
+
+int FixMortar::size_restart(int i)
+{
+  return 2 + nbond_[i] * NSLOT;
+}
+
+int FixMortar::maxsize_restart()
+{
+  return 2 + maxbond * NSLOT;
+}
+
+/* Global restart record: version, types, slots, counters, then per type
+   set speeds kn ks vp vs damp tension cohesion friction. */
+
+void FixMortar::write_restart(FILE *fp)
+{
+  if (comm->me != 0) return;
+  std::vector<double> list;
+  list.push_back(1.0);    // format version
+  list.push_back(nbondtypes);
+  list.push_back(maxbond);
+  list.push_back(static_cast<double>(broken_tension));
+  list.push_back(static_cast<double>(broken_shear));
+  for (int t = 1; t <= nbondtypes; t++) {
+    const Coeff &c = coeff[t];
+    const double row[10] = {c.set ? 1.0 : 0.0, c.speeds ? 1.0 : 0.0, c.kn, c.ks, c.vp, c.vs,
+                            c.damp, c.strength.tension, c.strength.cohesion, c.strength.friction};
+    list.insert(list.end(), row, row + 10);
+  }
+  const int size = static_cast<int>(list.size() * sizeof(double));
+  fwrite(&size, sizeof(int), 1, fp);
+  fwrite(list.data(), sizeof(double), list.size(), fp);
+}
+
+void FixMortar::restart(char *buf)
+{
+  const double *list = reinterpret_cast<double *>(buf);
+  if (list[0] != 1.0)
+    fail_all(format("fix %s mortar: the restart file's fix mortar record has an unknown format",
+                    id));
+  const int ntypes = static_cast<int>(list[1]);
+  if (ntypes != nbondtypes)
+    fail_all(format("fix %s mortar: the restart file has %d bond types, this fix %d: give "
+                    "'bondtypes %d'", id, ntypes, nbondtypes, ntypes));
+  const int slots = static_cast<int>(list[2]);
+  broken_tension = static_cast<bigint>(list[3]);
+  broken_shear = static_cast<bigint>(list[4]);
+  for (int t = 1; t <= nbondtypes; t++) {
+    const double *row = list + 5 + 10 * (t - 1);
+    Coeff &c = coeff[t];
+    c.set = row[0] != 0.0;
+    c.speeds = row[1] != 0.0;
+    c.kn = row[2];
+    c.ks = row[3];
+    c.vp = row[4];
+    c.vs = row[5];
+    c.damp = row[6];
+    c.strength.tension = row[7];
+    c.strength.cohesion = row[8];
+    c.strength.friction = row[9];
+  }
+  if (slots > maxbond) grow_slots(slots);
+}
+
+/* ---- communication ------------------------------------------------------ */
+
+int FixMortar::pack_comm(int n, int *list, double *buf, int, int *)
+{
+  for (int k = 0; k < n; k++) buf[k] = coordination[list[k]];
+  return 1;
+}
+
+void FixMortar::unpack_comm(int n, int first, double *buf)
+{
+  for (int k = 0; k < n; k++) coordination[first + k] = buf[k];
+}
+
+int FixMortar::pack_reverse_comm(int n, int first, double *buf)
+{
+  if (commflag == COMM_COORD) {
+    for (int k = 0; k < n; k++) buf[k] = coordination[first + k];
+    return 1;
+  }
+  int m = 0;
+  for (int k = first; k < first + n; k++) {
+    buf[m++] = fbuf[k][0];
+    buf[m++] = fbuf[k][1];
+    buf[m++] = fbuf[k][2];
+  }
+  return 3;
+}
+
+void FixMortar::unpack_reverse_comm(int n, int *list, double *buf)
+{
+  if (commflag == COMM_COORD) {
+    for (int k = 0; k < n; k++) coordination[list[k]] += buf[k];
+    return;
+  }
+  int m = 0;
+  for (int k = 0; k < n; k++) {
+    const int j = list[k];
+    fbuf[j][0] += buf[m++];
+    fbuf[j][1] += buf[m++];
+    fbuf[j][2] += buf[m++];
+  }
+}
+
+double FixMortar::memory_usage()
+{
+  return static_cast<double>(nmax_) * (maxbond * NSLOT * sizeof(double) + sizeof(int)) +
+         static_cast<double>(maxfbuf) * 3 * sizeof(double) +
+         static_cast<double>(maxcoord) * sizeof(double) +
+         static_cast<double>(max_local_rows) * BREAK_COLUMNS * sizeof(double);
+}
+
+}    // namespace mortar_liggghts

@@ -1,0 +1,155 @@
+/* fix mortar for LIGGGHTS 3.8 (Debian's LIGGGHTS-PUBLIC): the breakable
+   normal + tangential mortar springs of the modified DEM between 2D discs.
+
+   LIGGGHTS has no breakable bond style and no create_bonds, and its bond
+   styles are registered at compile time, so this fix does what bond_style
+   mortar + create_bonds + fix mortar do in LAMMPS:
+     - it creates the bonds (fix_modify ID create_bonds many G1 G2 type rmin rmax)
+       between neighbours within a distance at the next setup,
+     - it holds each bond with the atom of the smaller ID (partner ID, type,
+       r0, us) in its own per-atom arrays, which migrate with the atoms and
+       are written to restart files,
+     - it applies the forces and torques of the engine-independent law
+       (src_extension/law/mortar_law.h, unchanged) in post_force, the
+       contributions to ghost atoms summed back to their owners by a reverse
+       communication of its own (works with newton on or off),
+     - it breaks bonds with the same criteria and reports the same global
+       vector and breakage log as the LAMMPS fix.
+   See docs/liggghts.md. */
+
+#ifndef MORTAR_FIX_MORTAR_LIGGGHTS_H
+#define MORTAR_FIX_MORTAR_LIGGGHTS_H
+
+#include "fix.h"
+#include "mortar_law.h"
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+namespace mortar_liggghts {
+
+using LAMMPS_NS::bigint;
+
+class FixMortar : public LAMMPS_NS::Fix {
+ public:
+  // One bond slot: partner ID, bond type, reference length, tangential displacement.
+  enum { PARTNER = 0, TYPE = 1, R0 = 2, US = 3, NSLOT = 4 };
+  enum class DtCheck { off, warn, error };
+
+  // Coefficients of one bond type (the keywords of LAMMPS's bond_coeff mortar).
+  struct Coeff {
+    bool set = false;
+    bool speeds = false;      // given as vp/vs (per-bond springs) instead of kn/ks
+    double kn = 0, ks = 0, vp = 0, vs = 0, damp = 0;
+    mortar::Strength strength;
+  };
+
+  FixMortar(LAMMPS_NS::LAMMPS *, int, char **);
+  ~FixMortar();
+  int setmask();
+  void post_create();
+  int modify_param(int, char **);
+  void init();
+  void setup(int);
+  void min_setup(int);
+  void post_force(int);
+  void min_post_force(int);
+  void end_of_step();
+  double compute_scalar();
+  double compute_vector(int);
+  double extend_cut_ghost();
+
+  void grow_arrays(int);
+  void copy_arrays(int, int, int);
+  void set_arrays(int);
+  int pack_exchange(int, double *);
+  int unpack_exchange(int, double *);
+  int pack_restart(int, double *);
+  void unpack_restart(int, int);
+  int size_restart(int);
+  int maxsize_restart();
+  void write_restart(FILE *);
+  void restart(char *);
+  int pack_comm(int, int *, double *, int, int *);
+  void unpack_comm(int, int, double *);
+  int pack_reverse_comm(int, int, double *);
+  void unpack_reverse_comm(int, int *, double *);
+  double memory_usage();
+
+  // For the ID_bonds local array and the tests.
+  int bonds_of(int i) const { return nbond_[i]; }
+  const double *slot(int i, int m) const { return bonds_[i] + m * NSLOT; }
+  mortar::Springs springs_of(int type, double mi, double mj, double r0) const;
+  int bond_types() const { return nbondtypes; }
+
+ private:
+  int nbondtypes;
+  std::vector<Coeff> coeff;    // 1..nbondtypes
+
+  // per-atom bonds (owned by the atom of the smaller ID)
+  int *nbond_;
+  double **bonds_;
+  int maxbond;                 // slots per atom, the same on every rank
+  int nmax_;
+
+  struct CreateRequest {
+    int group1bit, group2bit, type;
+    double rmin, rmax;
+    std::string group1, group2;
+  };
+  std::vector<CreateRequest> requests;
+  double reach_;               // longest bond the ghost shell must cover
+
+  // force communication buffer (local + ghost), coordination counts
+  double **fbuf;
+  int maxfbuf;
+  double *coordination;
+  int maxcoord;
+  enum { COMM_FORCE, COMM_COORD } commflag;
+
+  double energy_;              // bond energy of this rank's bonds, last evaluation
+  bigint energy_step;
+
+  DtCheck dtcheck;
+  std::string log_path;
+  FILE *log_file;
+  int breaks_every, bonds_every;
+
+  struct BreakRecord {
+    bigint step;
+    int id1, id2;
+    double x, y;
+    int mode;
+    double fn, fs;
+    int type;
+  };
+  std::vector<BreakRecord> pending;
+  std::vector<BreakRecord> window;
+  bigint broken_tension, broken_shear;
+  double **local_rows;
+  int max_local_rows;
+
+  bigint dtcrit_step;
+  double dtcrit_value;
+
+  void parse_bond_coeff(int narg, char **arg);
+  void add_create_request(int narg, char **arg);
+  void create_bonds();
+  void grow_slots(int newmax);
+  void compute_bonds(bool setup_call, int vflag);
+  template <bool DAMPED> void eval_bonds(double dt, int vflag);
+  void process_breaks();
+  void write_log(const std::vector<BreakRecord> &);
+  void refresh_local_array();
+  void check_timestep();
+  double critical_timestep();
+  bigint count_intact() const;
+  void message(const std::string &text) const;
+  [[noreturn]] void fail_all(const std::string &text);
+  [[noreturn]] void fail_one(const std::string &text);
+};
+
+}    // namespace mortar_liggghts
+
+#endif
