@@ -304,18 +304,39 @@ template <bool DAMPED, bool PERBOND, bool EVFLAG> void BondMortar::eval()
   const double *__restrict r0 = r0_.data();
   const double *__restrict fraction = fraction_.data();
 
+  // The bond list is ordered by owner atom: the owner's state is loaded
+  // once and its force and torque summed in registers over its run of bonds.
+  int owner3 = -3;
+  double xi = 0, yi = 0, vxi = 0, vyi = 0, wi = 0, fxi = 0, fyi = 0, tzi = 0;
+  auto flush_owner = [&]() {
+    if (owner3 < 0) return;
+    f[owner3] += fxi;
+    f[owner3 + 1] += fyi;
+    torque[owner3 + 2] += tzi;
+  };
+
   mortar::Springs k;
   for (int n = 0; n < nbondlist; n++) {
     const int type = bondlist[3 * n + 2];
     if (type <= 0) continue;
     const int i3 = 3 * bondlist[3 * n], j3 = 3 * bondlist[3 * n + 1];
+    if (i3 != owner3) {
+      flush_owner();
+      owner3 = i3;
+      xi = x[i3];
+      yi = x[i3 + 1];
+      vxi = v[i3];
+      vyi = v[i3 + 1];
+      wi = omega[i3 + 2];
+      fxi = fyi = tzi = 0.0;
+    }
 
     mortar::Kinematics q;
-    q.dx = x[j3] - x[i3];
-    q.dy = x[j3 + 1] - x[i3 + 1];
-    q.dvx = v[j3] - v[i3];
-    q.dvy = v[j3 + 1] - v[i3 + 1];
-    q.wi = omega[i3 + 2];
+    q.dx = x[j3] - xi;
+    q.dy = x[j3 + 1] - yi;
+    q.dvx = v[j3] - vxi;
+    q.dvy = v[j3 + 1] - vyi;
+    q.wi = wi;
     q.wj = omega[j3 + 2];
     mortar::State s;
     s.r0 = r0[n];
@@ -348,15 +369,16 @@ template <bool DAMPED, bool PERBOND, bool EVFLAG> void BondMortar::eval()
       continue;
     }
 
-    f[i3] += r.fx;
-    f[i3 + 1] += r.fy;
-    torque[i3 + 2] += r.ti;
+    fxi += r.fx;
+    fyi += r.fy;
+    tzi += r.ti;
     f[j3] -= r.fx;
     f[j3 + 1] -= r.fy;
     torque[j3 + 2] += r.tj;
 
     if (EVFLAG) tally(i3 / 3, j3 / 3, nlocal, r.energy, r, -q.dx, -q.dy);
   }
+  flush_owner();
 }
 
 /* A NaN or infinite bond force would spread silently through the system:

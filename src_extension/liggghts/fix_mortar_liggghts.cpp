@@ -46,7 +46,7 @@ FixMortar::FixMortar(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), nbondtypes(1), nbond_(NULL), bonds_(NULL), maxbond(1), nmax_(0),
     reach_(0.0), fbuf(NULL), maxfbuf(0), coordination(NULL), maxcoord(0), commflag(COMM_FORCE),
     energy_(0.0), energy_step(-1), dtcheck(DtCheck::warn), log_file(NULL), breaks_every(0),
-    bonds_every(0), broken_tension(0), broken_shear(0), local_rows(NULL), max_local_rows(0),
+    bonds_every(0), check_every(100), broken_tension(0), broken_shear(0), local_rows(NULL), max_local_rows(0),
     dtcrit_step(-1), dtcrit_value(0.0)
 {
   if (igroup != 0)
@@ -96,9 +96,16 @@ FixMortar::FixMortar(LAMMPS *lmp, int narg, char **arg) :
         fail_all(format("fix %s mortar: %s needs a positive number of steps, got '%s'", id, key,
                         val));
       (strcmp(key, "breaks") == 0 ? breaks_every : bonds_every) = static_cast<int>(every);
+    } else if (strcmp(key, "check") == 0) {
+      char *end = NULL;
+      const long every = strtol(val, &end, 10);
+      if (*end != '\0' || every < 0 || every > 1000000000L)
+        fail_all(format("fix %s mortar: check needs a number of steps >= 0 (0 = off), got '%s'",
+                        id, val));
+      check_every = static_cast<int>(every);
     } else
       fail_all(format("fix %s mortar: unknown keyword '%s' (expected bondtypes, dtcheck, log, "
-                      "append, breaks, bonds; bond coefficients and bond creation go in "
+                      "append, breaks, bonds, check; bond coefficients and bond creation go in "
                       "'fix_modify %s bond_coeff ...' and 'fix_modify %s create_bonds ...')",
                       id, key, id, id));
   }
@@ -390,6 +397,7 @@ void FixMortar::min_post_force(int vflag)
 
 void FixMortar::end_of_step()
 {
+  if (check_every > 0 && update->ntimestep % check_every == 0) check_finite();
   process_breaks();
   if (breaks_every > 0 && update->ntimestep % breaks_every == 0) refresh_local_array();
 }
@@ -622,6 +630,7 @@ template <bool DAMPED> void FixMortar::eval_bonds(double dt, int vflag)
         continue;
       }
       b[US] = s.us;
+      if (!std::isfinite(r.fn + r.fs)) report_nonfinite(i, j, s.r0, s.us);
 
       fbuf[i][0] += r.fx;
       fbuf[i][1] += r.fy;
@@ -639,6 +648,40 @@ template <bool DAMPED> void FixMortar::eval_bonds(double dt, int vflag)
       m++;
     }
   }
+}
+
+/* A NaN or infinite bond force would spread silently through the system:
+   stop with the two atoms, their positions and the bond's state. */
+
+void FixMortar::report_nonfinite(int i, int j, double r0, double us)
+{
+  double **x = atom->x, **v = atom->v;
+  int *tag = atom->tag;
+  fail_one(format("fix %s mortar: non-finite force in bond %d-%d at step %lld: x%d = (%g, %g), "
+                  "x%d = (%g, %g), v%d = (%g, %g), v%d = (%g, %g), r0 = %g, us = %g; the time "
+                  "step may be too large or the particles coincide",
+                  id, tag[i], tag[j], (long long) update->ntimestep, tag[i], x[i][0], x[i][1],
+                  tag[j], x[j][0], x[j][1], tag[i], v[i][0], v[i][1], tag[j], v[j][0], v[j][1],
+                  r0, us));
+}
+
+/* Stop at the first atom whose position, velocity, force, angular velocity
+   or torque is NaN or infinite, naming it, rather than carry on silently. */
+
+void FixMortar::check_finite()
+{
+  const int nlocal = atom->nlocal;
+  double **arrays[5] = {atom->x, atom->v, atom->f, atom->omega, atom->torque};
+  const char *names[5] = {"position", "velocity", "force", "angular velocity", "torque"};
+  for (int i = 0; i < nlocal; i++)
+    for (int a = 0; a < 5; a++) {
+      const double *q = arrays[a][i];
+      if (std::isfinite(q[0] + q[1] + q[2])) continue;
+      fail_one(format("fix %s mortar: atom %d has a non-finite %s (%g, %g, %g) at step %lld; the "
+                      "time step may be too large (critical %.6g) or a force diverged",
+                      id, atom->tag[i], names[a], q[0], q[1], q[2],
+                      (long long) update->ntimestep, dtcrit_value));
+    }
 }
 
 /* ---- breaks ------------------------------------------------------------ */

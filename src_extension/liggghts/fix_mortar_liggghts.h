@@ -115,6 +115,7 @@ class FixMortar : public LAMMPS_NS::Fix {
   std::string log_path;
   FILE *log_file;
   int breaks_every, bonds_every;
+  int check_every;             // steps between checks for non-finite atom state (0 = off)
 
   struct BreakRecord {
     bigint step;
@@ -143,6 +144,8 @@ class FixMortar : public LAMMPS_NS::Fix {
   void write_log(const std::vector<BreakRecord> &);
   void refresh_local_array();
   void check_timestep();
+  void check_finite();
+  void report_nonfinite(int i, int j, double r0, double us);
   double critical_timestep();
   bigint count_intact() const;
   void message(const std::string &text) const;
