@@ -1,0 +1,371 @@
+"""Helpers of the LIGGGHTS tests: run liggghts-mortar and lmp-mortar on decks
+written from one scene description, parse their logs and dumps.
+
+Environment (set by tests/CMakeLists.txt; defaults for a manual run):
+  MORTAR_LIGGGHTS  path of liggghts-mortar  (default <root>/build/liggghts-mortar)
+  MORTAR_LMP       path of lmp-mortar       (default <root>/build/lmp-mortar)
+  MORTAR_ROOT      repository root          (default: two levels above this file)
+
+The same scene (discs with positions, radii, masses, velocities; contact
+constants; gravity; a floor; bonds) is written as a LAMMPS deck (pair
+gran/hooke/history, fix wall/gran hooke/history, bond_style mortar +
+create_bonds) and as a LIGGGHTS deck (pair gran model hooke/stiffness
+tangential history, fix wall/gran ... primitive, fix mortar + fix_modify),
+with the constants mapped to the same physics (docs/liggghts.md).
+"""
+import math
+import os
+import re
+import subprocess
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(os.environ.get("MORTAR_ROOT", Path(__file__).resolve().parents[2]))
+LIG = Path(os.environ.get("MORTAR_LIGGGHTS", ROOT / "build" / "liggghts-mortar"))
+LMP = Path(os.environ.get("MORTAR_LMP", ROOT / "build" / "lmp-mortar"))
+
+MPI_ENV = {
+    "OMPI_ALLOW_RUN_AS_ROOT": "1",
+    "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1",
+    "OMPI_MCA_rmaps_base_oversubscribe": "1",
+    "OMP_NUM_THREADS": "1",
+}
+
+
+class EngineError(RuntimeError):
+    """The engine stopped with an ERROR (or crashed); `message` is the ERROR line."""
+
+    def __init__(self, message, tail, returncode):
+        self.message = message
+        self.tail = tail
+        self.returncode = returncode
+        super().__init__(f"{message}\n(rc={returncode}) tail of output:\n{tail}")
+
+
+def error_message(text):
+    for line in text.splitlines():
+        s = line.strip()
+        if s.startswith("ERROR"):
+            return s
+    return None
+
+
+def _tail(text, n=40):
+    return "\n".join(text.splitlines()[-n:])
+
+
+class Run:
+    def __init__(self, workdir, stdout, stderr, returncode, logname):
+        self.dir = Path(workdir)
+        self.stdout = stdout
+        self.stderr = stderr
+        self.returncode = returncode
+        p = self.dir / logname
+        self.log = p.read_text(errors="replace") if p.exists() else ""
+        self.blocks = parse_thermo(self.log or stdout)
+
+    def text(self):
+        return self.stdout + "\n" + self.log + "\n" + self.stderr
+
+    def path(self, name):
+        return self.dir / name
+
+
+def run(engine, deck, workdir, np_=1, files=None, name="in.deck", check=True, timeout=600,
+        variables=None, logname="log.txt", input_path=None):
+    """Run `deck` (text, written to workdir/name) or `input_path` (an existing
+    deck) with engine 'liggghts' or 'lammps' in workdir; mpirun for np_ > 1."""
+    workdir = Path(workdir)
+    workdir.mkdir(parents=True, exist_ok=True)
+    for fname, text in (files or {}).items():
+        (workdir / fname).write_text(text)
+    if input_path is None:
+        (workdir / name).write_text(deck)
+        input_arg = name
+    else:
+        input_arg = str(input_path)
+    exe = LIG if engine == "liggghts" else LMP
+    if not exe.exists():
+        raise FileNotFoundError(f"{exe} not found (build the project first)")
+    cmd = [str(exe), "-in", input_arg, "-log", logname]
+    if engine == "lammps":
+        cmd.append("-nocite")
+    for k, v in (variables or {}).items():
+        cmd += ["-var", str(k), str(v)]
+    if np_ > 1:
+        cmd = ["mpirun", "--oversubscribe", "-np", str(np_)] + cmd
+    env = dict(os.environ)
+    env.update(MPI_ENV)
+    proc = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=timeout,
+                          env=env)
+    r = Run(workdir, proc.stdout, proc.stderr, proc.returncode, logname)
+    if check:
+        msg = error_message(proc.stdout) or error_message(r.log) or error_message(proc.stderr)
+        if msg or proc.returncode != 0:
+            raise EngineError(msg or f"{engine} exited with code {proc.returncode}",
+                              _tail((r.log or proc.stdout) + "\n--- stderr ---\n" + proc.stderr),
+                              proc.returncode)
+    return r
+
+
+def expect_error(engine, deck, workdir, np_=1, files=None, timeout=120):
+    """Run a deck that must stop with an ERROR; return the ERROR line."""
+    r = run(engine, deck, workdir, np_=np_, files=files, check=False, timeout=timeout)
+    msg = error_message(r.text())
+    if msg is None:
+        raise AssertionError(f"deck did not stop with an ERROR (rc={r.returncode}); tail:\n"
+                             f"{_tail(r.text())}")
+    return msg
+
+
+# ---------------------------------------------------------------------------
+# parsing
+
+_NUM = re.compile(r"^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^[-+]?(inf|nan)$", re.I)
+
+
+def _is_number(tok):
+    return bool(_NUM.match(tok))
+
+
+def parse_thermo(text):
+    """Thermo blocks: list (one per run) of 2D arrays, columns in thermo_style
+    order (LIGGGHTS drops the v_/f_/c_ prefixes from its headers, so the
+    columns are addressed by position)."""
+    blocks = []
+    lines = text.splitlines()
+    i = 0
+    while i < len(lines):
+        words = lines[i].split()
+        if words and words[0] == "Step" and not any(_is_number(w) for w in words):
+            ncol = len(words)
+            rows = []
+            i += 1
+            while i < len(lines) and not lines[i].startswith("Loop time of"):
+                toks = lines[i].split()
+                if len(toks) == ncol and all(_is_number(t) for t in toks):
+                    rows.append([float(t) for t in toks])
+                i += 1
+            blocks.append(np.array(rows, dtype=float).reshape(-1, ncol))
+        i += 1
+    return blocks
+
+
+def parse_dump(path):
+    """Dump custom/local file: list of (step, columns, 2D array)."""
+    snaps = []
+    lines = Path(path).read_text().splitlines()
+    i = 0
+    while i < len(lines):
+        if lines[i].startswith("ITEM: TIMESTEP"):
+            step = int(lines[i + 1].split()[0])
+            n = 0
+            i += 2
+            cols, data = [], np.zeros((0, 0))
+            while i < len(lines) and not lines[i].startswith("ITEM: TIMESTEP"):
+                ln = lines[i]
+                if ln.startswith("ITEM: NUMBER OF"):
+                    n = int(lines[i + 1])
+                    i += 2
+                    continue
+                if ln.startswith("ITEM: ATOMS") or ln.startswith("ITEM: ENTRIES"):
+                    cols = ln.split()[2:]
+                    rows = [[float(v) for v in lines[i + 1 + k].split()] for k in range(n)]
+                    data = np.array(rows, dtype=float).reshape(n, len(cols))
+                    i += 1 + n
+                    continue
+                i += 1
+            snaps.append((step, cols, data))
+            continue
+        i += 1
+    return snaps
+
+
+def dump_frames(path, key="id"):
+    """{step: {column: array sorted by `key`}} of a dump file."""
+    out = {}
+    for step, cols, data in parse_dump(path):
+        if len(cols) == 0:
+            out[step] = {}
+            continue
+        d = {c: data[:, k] for k, c in enumerate(cols)}
+        if key in d:
+            order = np.argsort(d[key], kind="stable")
+            d = {c: v[order] for c, v in d.items()}
+        out[step] = d
+    return out
+
+
+def parse_breaklog(path):
+    recs = []
+    for line in Path(path).read_text().splitlines():
+        s = line.strip()
+        if not s or s.startswith("#"):
+            continue
+        t = s.split()
+        recs.append(dict(step=int(t[0]), id1=int(t[1]), id2=int(t[2]), x=float(t[3]),
+                         y=float(t[4]), mode=t[5], fn=float(t[6]), fs=float(t[7]),
+                         type=int(t[8])))
+    return recs
+
+
+# ---------------------------------------------------------------------------
+# scenes
+
+
+class Scene:
+    """Discs in the xy-plane and what acts on them.
+
+    atoms: list of dicts id, type, x, y, r, m, vx, vy, wz
+    contact: dict kn kt gn gt mu (gt = tangential damping in 1/time; the
+      force is -m_eff gt v_t in both engines while sticking), or None
+    floor: y of a horizontal wall (fix wall/gran), or None
+    bonds: list of create requests (g1, g2, type, rmin, rmax) on groups
+      'all' or 'tN' (atoms of type N); coeffs: {type: 'kn .. ks .. ...'}
+    """
+
+    def __init__(self, atoms, box, dt, contact=None, gravity=0.0, floor=None, skin=None,
+                 coeffs=None, bonds=(), units="si", ntypes=1, mortar_fix="", newton="off",
+                 extra_lammps="", extra_liggghts="", disc=True):
+        self.atoms = atoms
+        self.box = box
+        self.dt = dt
+        self.contact = contact
+        self.gravity = gravity
+        self.floor = floor
+        rmax = max(a["r"] for a in atoms)
+        self.skin = skin if skin is not None else 0.2 * rmax
+        self.coeffs = coeffs or {}
+        self.bonds = list(bonds)
+        self.units = units
+        self.ntypes = ntypes
+        self.mortar_fix = mortar_fix
+        self.newton = newton
+        self.extra_lammps = extra_lammps
+        self.extra_liggghts = extra_liggghts
+        self.disc = disc
+
+
+def _atoms_lines(scene, engine):
+    out = []
+    for a in scene.atoms:
+        out.append(f"create_atoms {a['type']} single {a['x']!r} {a['y']!r} 0.0 units box")
+    for a in scene.atoms:
+        w = a.get("wz", 0.0)
+        rot = f"omega 0.0 0.0 {w!r}" if engine == "lammps" else f"omegaz {w!r}"
+        out.append(f"set atom {a['id']} diameter {2 * a['r']!r} mass {a['m']!r} "
+                   f"vx {a.get('vx', 0.0)!r} vy {a.get('vy', 0.0)!r} {rot}")
+    return "\n".join(out)
+
+
+def _groups(scene):
+    return "\n".join(f"group t{t} type {t}" for t in range(1, scene.ntypes + 1))
+
+
+def lammps_deck(scene, run_text, dump_every=None, dump_cols="id x y vx vy omegaz fx fy tqz",
+                thermo_text=""):
+    lo, hi = scene.box
+    c = scene.contact
+    lines = [f"units {scene.units}", "dimension 2", "atom_style hybrid sphere bond",
+             "atom_modify map array", "boundary f f p", f"newton {scene.newton}",
+             "comm_modify vel yes",
+             f"region box block {lo[0]!r} {hi[0]!r} {lo[1]!r} {hi[1]!r} -0.5 0.5 units box",
+             f"create_box {scene.ntypes} box bond/types {max(1, len(scene.coeffs))} "
+             f"extra/bond/per/atom 8 extra/special/per/atom 12",
+             _atoms_lines(scene, "lammps"), _groups(scene)]
+    if c is not None:
+        lines.append(f"pair_style gran/hooke/history {c['kn']!r} {c['kt']!r} {c['gn']!r} "
+                     f"{c['gt'] if c['gt'] > 0 else 0.0!r} {c['mu']!r} {1 if c['gt'] > 0 else 0}")
+        lines.append("pair_coeff * *")
+    else:
+        lines.append("pair_style zero 1.0\npair_coeff * *")
+    lines.append(f"neighbor {scene.skin!r} bin\nneigh_modify delay 0 every 1 check yes")
+    if scene.coeffs:
+        lines.append("bond_style mortar")
+        for t, text in sorted(scene.coeffs.items()):
+            lines.append(f"bond_coeff {t} {text}")
+        lines.append("special_bonds lj/coul 0 1 1")
+        for (g1, g2, t, rmin, rmax) in scene.bonds:
+            lines.append(f"create_bonds many {g1} {g2} {t} {rmin!r} {rmax!r}")
+        lines.append("special_bonds lj/coul 1 1 1")
+        lines.append(f"fix m all mortar {scene.mortar_fix}")
+    lines.append("fix nve all nve/sphere" + (" disc" if scene.disc else ""))
+    lines.append("fix e2d all enforce2d")
+    if scene.gravity:
+        lines.append(f"fix grav all gravity {scene.gravity!r} vector 0 -1 0")
+    if scene.floor is not None and c is not None:
+        lines.append(f"fix floor all wall/gran hooke/history {c['kn']!r} {c['kt']!r} {c['gn']!r} "
+                     f"{c['gt'] if c['gt'] > 0 else 0.0!r} {c['mu']!r} "
+                     f"{1 if c['gt'] > 0 else 0} yplane {scene.floor!r} NULL")
+    lines.append(f"timestep {scene.dt!r}")
+    lines.append(scene.extra_lammps)
+    if dump_every:
+        lines.append(f"dump d all custom {dump_every} atoms.dump {dump_cols}")
+        lines.append("dump_modify d format float %.17g sort id")
+    lines.append(thermo_text)
+    lines.append(run_text)
+    return "\n".join(lines) + "\n"
+
+
+def liggghts_deck(scene, run_text, dump_every=None, dump_cols="id x y vx vy omegaz fx fy tqz",
+                  thermo_text=""):
+    lo, hi = scene.box
+    c = scene.contact
+    n = scene.ntypes
+
+    def matrix(value):
+        return " ".join([repr(float(value))] * (n * n))
+
+    lines = [f"units {scene.units}", "dimension 2", "atom_style sphere",
+             "atom_modify map array", "boundary f f p", f"newton {scene.newton}",
+             "communicate single vel yes",
+             f"region box block {lo[0]!r} {hi[0]!r} {lo[1]!r} {hi[1]!r} -0.5 0.5 units box",
+             f"create_box {n} box", _atoms_lines(scene, "liggghts"), _groups(scene)]
+    cc = c if c is not None else dict(kn=0.0, kt=0.0, gn=0.0, gt=0.0, mu=0.0)
+    lines += [f"fix p1 all property/global kn peratomtypepair {n} {matrix(cc['kn'])}",
+              f"fix p2 all property/global kt peratomtypepair {n} {matrix(cc['kt'])}",
+              f"fix p3 all property/global gamman peratomtypepair {n} {matrix(cc['gn'])}",
+              f"fix p4 all property/global gammat peratomtypepair {n} {matrix(cc['gt'])}",
+              f"fix p5 all property/global coefficientFriction peratomtypepair {n} "
+              f"{matrix(cc['mu'])}"]
+    tdamp = "" if cc["gt"] > 0 else " tangential_damping off"
+    lines.append(f"pair_style gran model hooke/stiffness tangential history{tdamp}")
+    lines.append("pair_coeff * *")
+    lines.append(f"neighbor {scene.skin!r} bin\nneigh_modify delay 0 every 1 check yes")
+    if scene.coeffs:
+        lines.append(f"fix m all mortar bondtypes {max(scene.coeffs)} {scene.mortar_fix}")
+        for t, text in sorted(scene.coeffs.items()):
+            lines.append(f"fix_modify m bond_coeff {t} {text}")
+        for (g1, g2, t, rmin, rmax) in scene.bonds:
+            lines.append(f"fix_modify m create_bonds many {g1} {g2} {t} {rmin!r} {rmax!r}")
+    lines.append("fix nve all nve/sphere")
+    lines.append("fix e2d all enforce2d")
+    if scene.gravity:
+        lines.append(f"fix grav all gravity {scene.gravity!r} vector 0 -1 0")
+    if scene.floor is not None and c is not None:
+        lines.append(f"fix floor all wall/gran model hooke/stiffness tangential history "
+                     f"primitive type 1 yplane {scene.floor!r}{tdamp}")
+    lines.append(f"timestep {scene.dt!r}")
+    lines.append(scene.extra_liggghts)
+    if dump_every:
+        ncol = len(dump_cols.split())
+        fmt = " ".join(["%d"] + ["%.17g"] * (ncol - 1))
+        lines.append(f"dump d all custom {dump_every} atoms.dump {dump_cols}")
+        lines.append(f'dump_modify d format "{fmt}" sort id')
+    lines.append(thermo_text)
+    lines.append(run_text)
+    return "\n".join(lines) + "\n"
+
+
+def hex_patch(nx, ny, spacing, origin=(0.0, 0.0)):
+    pts = []
+    for j in range(ny):
+        for i in range(nx):
+            pts.append((origin[0] + spacing * (i + 0.5 * (j % 2)),
+                        origin[1] + spacing * j * math.sqrt(3.0) / 2.0))
+    return pts
+
+
+def rel(a, b):
+    return abs(a - b) / abs(b)
