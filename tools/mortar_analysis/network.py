@@ -1,0 +1,164 @@
+"""The intact-bond network at a stage and its connected pieces (fragments)."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .bonddump import BreakSet
+from .datafile import Topology, pair_keys
+from .errors import AnalysisError
+
+
+@dataclass
+class BondState:
+    """The intact bonds at one step. `idx` are positions in the topology's
+    atom order; fn/fs are None unless they come from a bond dump."""
+
+    step: int
+    pairs: np.ndarray          # (B, 2) atom ids, id1 < id2
+    idx: np.ndarray            # (B, 2) atom indices
+    types: np.ndarray
+    fn: np.ndarray | None
+    fs: np.ndarray | None
+    source: str
+
+    def __len__(self) -> int:
+        return len(self.pairs)
+
+
+def intact_mask(topology: Topology, breaks: BreakSet, step: int) -> np.ndarray:
+    """Boolean mask over topology.bonds: not broken at or before `step`.
+    Breaks at or before the topology's own timestep are already absent
+    from it and are ignored. A later break of a bond the topology does not
+    have is an error (the files do not belong together)."""
+    keys = pair_keys(topology.bonds[:, 0], topology.bonds[:, 1])   # sorted
+    sel = (breaks.step > topology.timestep) & (breaks.step <= step)
+    kb = pair_keys(breaks.id1[sel], breaks.id2[sel])
+    mask = np.ones(len(keys), dtype=bool)
+    if len(kb) == 0:
+        return mask
+    if len(keys) == 0:
+        pos = np.zeros(len(kb), np.int64)
+        found = np.zeros(len(kb), bool)
+    else:
+        pos = np.clip(np.searchsorted(keys, kb), 0, len(keys) - 1)
+        found = keys[pos] == kb
+    if not np.all(found):
+        k = int(np.argmax(~found))
+        raise AnalysisError(
+            f"the break of bond {int(breaks.id1[sel][k])}-{int(breaks.id2[sel][k])} at step "
+            f"{int(breaks.step[sel][k])} is not a bond of {topology.source} "
+            f"({int(np.sum(~found))} such breaks): breakage log and topology do not belong "
+            f"together", breaks.label)
+    mask[pos] = False
+    return mask
+
+
+def state_from_breaks(topology: Topology, breaks: BreakSet, step: int) -> BondState:
+    mask = intact_mask(topology, breaks, step)
+    pairs = topology.bonds[mask]
+    idx = np.column_stack([topology.index(pairs[:, 0]), topology.index(pairs[:, 1])]) \
+        if len(pairs) else np.empty((0, 2), np.int64)
+    return BondState(step, pairs, idx, topology.bond_types[mask], None, None,
+                     f"{topology.source} minus {breaks.label}")
+
+
+def components(n: int, edges: np.ndarray) -> np.ndarray:
+    """Connected-component label (0..k-1, arbitrary order) of each of n
+    nodes joined by `edges` (E, 2) of node indices."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+    if n == 0:
+        return np.empty(0, np.int64)
+    e = np.asarray(edges, dtype=np.int64).reshape(-1, 2)
+    g = coo_matrix((np.ones(len(e), dtype=np.int8), (e[:, 0], e[:, 1])), shape=(n, n))
+    _, labels = connected_components(g, directed=False)
+    return labels.astype(np.int64)
+
+
+@dataclass
+class Fragments:
+    """Connected pieces of the intact-bond graph at one stage, ordered by
+    mass (largest first, ties by smallest atom id). Fragment 0 is the main
+    body."""
+
+    step: int
+    labels: np.ndarray     # (N,) fragment number of each atom
+    size: np.ndarray       # particles per fragment
+    mass: np.ndarray
+    x: np.ndarray          # centre of mass
+    y: np.ndarray
+    vx: np.ndarray         # centre-of-mass velocity (nan without velocities)
+    vy: np.ndarray
+    min_id: np.ndarray     # smallest atom id (a name that survives re-ordering)
+    gap: np.ndarray        # smallest surface gap to the main body (0 for it)
+    v_away: np.ndarray     # speed away from the main body's centre, relative to it
+    status: np.ndarray     # "main", "separated" (gap > gap_tol) or "cracked" (in place)
+    gap_tol: float
+
+    def __len__(self) -> int:
+        return len(self.size)
+
+    def rows(self) -> list[dict]:
+        return [dict(fragment=k, particles=int(self.size[k]), mass=float(self.mass[k]),
+                     x=float(self.x[k]), y=float(self.y[k]), vx=float(self.vx[k]),
+                     vy=float(self.vy[k]), min_id=int(self.min_id[k]), gap=float(self.gap[k]),
+                     v_away=float(self.v_away[k]), status=str(self.status[k]))
+                for k in range(len(self))]
+
+
+def find_fragments(step: int, ids: np.ndarray, pos: np.ndarray, mass: np.ndarray,
+                   radius: np.ndarray, bond_idx: np.ndarray, vel: np.ndarray | None = None,
+                   gap_tol: float | None = None) -> Fragments:
+    """Fragments of atoms (sorted by id) joined by intact bonds `bond_idx`.
+
+    gap_tol: a piece whose smallest surface gap to the main body exceeds it
+    is 'separated', otherwise 'cracked' (broken off but still in place);
+    default 0.2 x the median diameter."""
+    n = len(ids)
+    raw = components(n, bond_idx)
+    nraw = int(raw.max()) + 1 if n else 0
+    m_raw = np.bincount(raw, weights=mass, minlength=nraw)
+    minid_raw = np.full(nraw, np.iinfo(np.int64).max)
+    np.minimum.at(minid_raw, raw, ids)
+    order = np.lexsort((minid_raw, -m_raw))          # mass desc, then min id
+    rank = np.empty(nraw, np.int64)
+    rank[order] = np.arange(nraw)
+    labels = rank[raw]
+    size = np.bincount(labels, minlength=nraw)
+    msum = np.bincount(labels, weights=mass, minlength=nraw)
+    x = np.bincount(labels, weights=mass * pos[:, 0], minlength=nraw) / msum
+    y = np.bincount(labels, weights=mass * pos[:, 1], minlength=nraw) / msum
+    if vel is not None:
+        vx = np.bincount(labels, weights=mass * vel[:, 0], minlength=nraw) / msum
+        vy = np.bincount(labels, weights=mass * vel[:, 1], minlength=nraw) / msum
+    else:
+        vx = np.full(nraw, np.nan)
+        vy = np.full(nraw, np.nan)
+    min_id = minid_raw[order]
+    if gap_tol is None:
+        gap_tol = 0.2 * float(np.median(2.0 * radius)) if n else 0.0
+    gap = np.zeros(nraw)
+    main = labels == 0
+    other = ~main
+    if nraw > 1:
+        from scipy.spatial import cKDTree
+        tree = cKDTree(pos[main])
+        k = int(min(8, np.count_nonzero(main)))
+        d, j = tree.query(pos[other], k=k)
+        d = d.reshape(len(d), -1)
+        j = j.reshape(len(j), -1)
+        rmain = radius[main]
+        g_atom = np.min(d - radius[other][:, None] - rmain[j], axis=1)
+        gap[1:] = np.inf
+        np.minimum.at(gap, labels[other], g_atom)
+    dx, dy = x - x[0], y - y[0]
+    dist = np.hypot(dx, dy)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        v_away = np.where(dist > 0, ((vx - vx[0]) * dx + (vy - vy[0]) * dy) / dist, 0.0)
+    status = np.where(gap > gap_tol, "separated", "cracked").astype(object)
+    if nraw:
+        status[0] = "main"
+    return Fragments(step, labels, size, msum, x, y, vx, vy, min_id, gap, v_away,
+                     status, float(gap_tol))

@@ -1,0 +1,162 @@
+"""Thermo output of a LAMMPS log (every run block), and column tables such
+as the files of ``fix print`` / ``fix ave/time`` (a ``#`` header line names
+the columns)."""
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .errors import AnalysisError, require_file
+
+_NUM = re.compile(r"^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^[-+]?(inf|nan)$", re.I)
+
+# thermo_style keyword -> header word of LAMMPS 29Sep2021
+KEYWORDS = {"step": "Step", "elapsed": "Elapsed", "time": "Time", "dt": "Dt", "cpu": "CPU",
+            "temp": "Temp", "press": "Press", "pe": "PotEng", "ke": "KinEng", "etotal": "TotEng",
+            "enthalpy": "Enthalpy", "evdwl": "E_vdwl", "ecoul": "E_coul", "epair": "E_pair",
+            "ebond": "E_bond", "atoms": "Atoms", "bonds": "Bonds", "vol": "Volume",
+            "lx": "Lx", "ly": "Ly", "lz": "Lz", "pxx": "Pxx", "pyy": "Pyy", "pxy": "Pxy"}
+
+
+def _isnum(tok: str) -> bool:
+    return bool(_NUM.match(tok))
+
+
+@dataclass
+class Table:
+    """Named columns of numbers, with where each row came from."""
+
+    source: str
+    names: list[str]
+    data: np.ndarray            # (rows, columns)
+    lines: np.ndarray           # line number of each row
+
+    def has(self, name: str) -> bool:
+        return self.resolve(name, missing_ok=True) is not None
+
+    def resolve(self, name: str, missing_ok: bool = False) -> str | None:
+        if name in self.names:
+            return name
+        alias = KEYWORDS.get(name.lower())
+        if alias in self.names:
+            return alias
+        low = {n.lower(): n for n in self.names}
+        if name.lower() in low:
+            return low[name.lower()]
+        if missing_ok:
+            return None
+        raise AnalysisError(f"no column {name!r}; the columns are: {' '.join(self.names)}",
+                            self.source)
+
+    def col(self, name: str) -> np.ndarray:
+        return self.data[:, self.names.index(self.resolve(name))]
+
+
+def read_log_blocks(path: str | Path) -> list[Table]:
+    """Every thermo block of a log: from a header line starting with 'Step'
+    to 'Loop time of'; non-numeric lines inside (warnings) are skipped."""
+    path = require_file(path, "LAMMPS log")
+    blocks: list[Table] = []
+    names: list[str] | None = None
+    rows: list[list[float]] = []
+    lines: list[int] = []
+
+    def close() -> None:
+        if names is not None:
+            arr = np.array(rows, dtype=float).reshape(-1, len(names))
+            blocks.append(Table(str(path), names, arr, np.array(lines, dtype=np.int64)))
+
+    with open(path, "r", errors="replace") as f:
+        for lineno, raw in enumerate(f, 1):
+            words = raw.split()
+            if not words:
+                continue
+            if words[0] == "Step" and not any(_isnum(w) for w in words):
+                close()
+                names, rows, lines = words, [], []
+                continue
+            if names is None:
+                continue
+            if raw.startswith("Loop time of") or raw.startswith("ERROR"):
+                close()
+                names = None
+                continue
+            if len(words) == len(names) and all(_isnum(w) for w in words):
+                rows.append([float(w) for w in words])
+                lines.append(lineno)
+    close()
+    return blocks
+
+
+def thermo_table(path: str | Path, names: list[str]) -> Table:
+    """The rows of every block holding all of `names`, concatenated; the
+    first row of a block that repeats the previous block's last step is
+    dropped."""
+    blocks = read_log_blocks(path)
+    if not blocks:
+        raise AnalysisError("no thermo output in this log (no header line starting with 'Step')",
+                            path)
+    use = [b for b in blocks if all(b.has(n) for n in names)]
+    if not use:
+        have = sorted({n for b in blocks for n in b.names})
+        missing = [n for n in names if not any(b.has(n) for b in blocks)]
+        raise AnalysisError(f"no thermo block has the column(s) {' '.join(missing or names)}; "
+                            f"the log's columns are: {' '.join(have)}", path)
+    cols = [use[0].resolve(n) for n in names]
+    parts, lparts = [], []
+    last_step = None
+    for b in use:
+        arr = np.column_stack([b.col(c) for c in cols]) if len(b.data) else np.empty(
+            (0, len(cols)))
+        ln = b.lines
+        if b.has("Step") and len(b.data):
+            st = b.col("Step")
+            if last_step is not None and st[0] == last_step:
+                arr, ln, st = arr[1:], ln[1:], st[1:]
+            if len(st):
+                last_step = st[-1]
+        parts.append(arr)
+        lparts.append(ln)
+    return Table(str(path), cols, np.concatenate(parts), np.concatenate(lparts))
+
+
+def read_table(path: str | Path) -> Table:
+    """A whitespace table whose last '#' line before the numbers names the
+    columns (fix print ... title, fix ave/time)."""
+    path = require_file(path, "table")
+    names: list[str] | None = None
+    rows: list[list[float]] = []
+    lines: list[int] = []
+    with open(path, "r", errors="replace") as f:
+        for lineno, raw in enumerate(f, 1):
+            s = raw.strip()
+            if not s:
+                continue
+            if s.startswith("#"):
+                if not rows:
+                    names = s.lstrip("#").split()
+                continue
+            words = s.split()
+            if names is None:
+                names = [f"c{k + 1}" for k in range(len(words))]
+            if len(words) != len(names) or not all(_isnum(w) for w in words):
+                raise AnalysisError(f"malformed table row: expected {len(names)} numbers "
+                                    f"({' '.join(names)})", path, lineno)
+            rows.append([float(w) for w in words])
+            lines.append(lineno)
+    if names is None or not rows:
+        raise AnalysisError("the table has no rows", path)
+    return Table(str(path), names, np.array(rows), np.array(lines, dtype=np.int64))
+
+
+def is_log(path: str | Path) -> bool:
+    """True for a LAMMPS log (it has a thermo header 'Step ...')."""
+    with open(require_file(path, "file"), "r", errors="replace") as f:
+        for raw in f:
+            w = raw.split()
+            if w and w[0] == "Step" and not any(_isnum(x) for x in w):
+                return True
+    return False
