@@ -114,3 +114,65 @@ def assert_finite_thermo(run):
         for name, col in block.items():
             bad = ~np.isfinite(col)
             assert not bad.any(), f"thermo block {b} column {name} is not finite at rows {np.nonzero(bad)[0][:5]}"
+
+
+# ---------------------------------------------------------------------------
+# independent reference integrator
+
+
+def reference_energy(pos, bonds, vel, radius, mass, kn, ks, dt, nsteps, every=1, midpoint=False):
+    """Energy series (translational + rotational with disc inertia + bond)
+    of equal discs joined by undamped mortar bonds, integrated in numpy with
+    velocity Verlet exactly as docs/bond_mortar.md describes the law
+    (us += vt dt with vt from the half-step velocities and the bond
+    direction and lever arms after the drift, x(n+1)).
+
+    midpoint=True instead takes the bond direction and lever arms for the us
+    increment at (x(n) + x(n+1))/2 (a time-symmetric update; not what the
+    extension does), to show where the long-time energy drift comes from.
+    vel: {id: (vx, vy, wz)} with ids 1..N in the order of pos."""
+    x = np.array(pos, float)
+    v = np.array([vel[k + 1][:2] for k in range(len(x))], float)
+    w = np.array([vel[k + 1][2] for k in range(len(x))], float)
+    bi = np.array([b[0] for b in bonds])
+    bj = np.array([b[1] for b in bonds])
+    inertia = 0.5 * mass * radius * radius
+
+    def geometry(xx):
+        d = xx[bj] - xx[bi]
+        r = np.hypot(d[:, 0], d[:, 1])
+        n = d / r[:, None]
+        return r, n, np.stack([-n[:, 1], n[:, 0]], 1)
+
+    r0 = geometry(x)[0]
+    us = np.zeros(len(bonds))
+
+    def forces(xx, us):
+        r, n, t = geometry(xx)
+        fn, fs = kn * (r - r0), -ks * us
+        F = fn[:, None] * n - fs[:, None] * t
+        f = np.zeros_like(xx)
+        tq = np.zeros(len(xx))
+        np.add.at(f, bi, F)
+        np.add.at(f, bj, -F)
+        np.add.at(tq, bi, -0.5 * r * fs)
+        np.add.at(tq, bj, -0.5 * r * fs)
+        return f, tq, 0.5 * np.sum(kn * (r - r0) ** 2 + ks * us ** 2)
+
+    f, tq, e = forces(x, us)
+    out = []
+    for step in range(nsteps + 1):
+        if step % every == 0:
+            out.append(0.5 * mass * np.sum(v ** 2) + 0.5 * inertia * np.sum(w ** 2) + e)
+        if step == nsteps:
+            break
+        v += 0.5 * dt * f / mass
+        w += 0.5 * dt * tq / inertia
+        x_old = x.copy()
+        x += dt * v
+        r, n, t = geometry(0.5 * (x + x_old) if midpoint else x)
+        us = us + dt * (np.sum((v[bj] - v[bi]) * t, 1) - 0.5 * r * (w[bi] + w[bj]))
+        f, tq, e = forces(x, us)
+        v += 0.5 * dt * f / mass
+        w += 0.5 * dt * tq / inertia
+    return np.array(out)
