@@ -27,7 +27,7 @@ import numpy as np
 
 from .errors import AnalysisError, require_file
 
-_CHUNK = 1 << 22
+_CHUNK = 1 << 21
 _NL = 10
 
 

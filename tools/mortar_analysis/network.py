@@ -29,11 +29,14 @@ class BondState:
 
 def intact_mask(topology: Topology, breaks: BreakSet, step: int) -> np.ndarray:
     """Boolean mask over topology.bonds: not broken at or before `step`.
-    Breaks at or before the topology's own timestep are already absent
-    from it and are ignored. A later break of a bond the topology does not
-    have is an error (the files do not belong together)."""
+
+    A break at or before the topology's own timestep T whose bond is not in
+    the topology had happened before the file was written and is ignored
+    (a break at step T itself may come either side of a write_data at T).
+    A later break of a bond the topology does not have is an error: the
+    files do not belong together."""
     keys = pair_keys(topology.bonds[:, 0], topology.bonds[:, 1])   # sorted
-    sel = (breaks.step > topology.timestep) & (breaks.step <= step)
+    sel = breaks.step <= step
     kb = pair_keys(breaks.id1[sel], breaks.id2[sel])
     mask = np.ones(len(keys), dtype=bool)
     if len(kb) == 0:
@@ -44,14 +47,16 @@ def intact_mask(topology: Topology, breaks: BreakSet, step: int) -> np.ndarray:
     else:
         pos = np.clip(np.searchsorted(keys, kb), 0, len(keys) - 1)
         found = keys[pos] == kb
-    if not np.all(found):
-        k = int(np.argmax(~found))
+    late = breaks.step[sel] > topology.timestep
+    bad = ~found & late
+    if np.any(bad):
+        k = int(np.argmax(bad))
         raise AnalysisError(
             f"the break of bond {int(breaks.id1[sel][k])}-{int(breaks.id2[sel][k])} at step "
             f"{int(breaks.step[sel][k])} is not a bond of {topology.source} "
-            f"({int(np.sum(~found))} such breaks): breakage log and topology do not belong "
+            f"({int(np.sum(bad))} such breaks): breakage log and topology do not belong "
             f"together", breaks.label)
-    mask[pos] = False
+    mask[pos[found]] = False
     return mask
 
 

@@ -16,39 +16,53 @@ then any steps; velocities unknown).
 from __future__ import annotations
 
 import argparse
+import csv
+from dataclasses import dataclass, field
 from pathlib import Path
+from types import SimpleNamespace
+from typing import Iterator
 
 import numpy as np
 
 from .. import draw
 from ..errors import AnalysisError
-from types import SimpleNamespace
-
-from ..network import find_fragments
+from ..network import Fragments, find_fragments
 from ..run import Run
 from ..trajectory import progress_bar
 from . import common
 
+ROW_FIELDS = ["step", "fragment", "particles", "mass", "x", "y", "vx", "vy", "min_id", "gap",
+              "v_away", "status"]
 
-def stage_fragments(run: Run, stages: str, gap_tol: float | None = None,
-                    progress: bool | None = None, keep_snapshots: int = 0):
-    """[(Fragments, snapshot-or-None)] for the stages; snapshots are kept
-    only for the first `keep_snapshots` / last stages (for pictures)."""
-    out = []
+
+def iter_stage_fragments(run: Run, stages: str, gap_tol: float | None = None,
+                         progress: bool | None = None, keep: set[int] | None = None
+                         ) -> Iterator[tuple[Fragments, object | None]]:
+    """(Fragments, snapshot or None) of each stage, one at a time; the
+    snapshot is given only for the stage numbers in `keep` (pictures)."""
+    keep = keep or set()
     if run.has_dumps:
         frames = run.atom_index.select(stages)
-        keep = set(_panel_choice(len(frames), keep_snapshots))
         for k, snap in enumerate(run.trajectory.iterate(frames, progress, "fragments")):
-            fr = run.fragments(snap, gap_tol)
-            out.append((fr, snap if k in keep else None))
-        return out
+            yield run.fragments(snap, gap_tol), (snap if k in keep else None)
+        return
     top = run.topology
     r = top.radius if top.radius is not None else np.full(top.natoms, 0.5)
     m = top.mass if top.mass is not None else np.pi * r ** 2
+    for k, s in enumerate(progress_bar(data_steps(run, stages), None, "fragments", progress)):
+        st = run.bonds_at(s)
+        fr = find_fragments(s, top.ids, top.pos, m, r, st.idx, None, gap_tol)
+        yield fr, (SimpleNamespace(pos=top.pos, radius=r) if k in keep else None)
+
+
+def data_steps(run: Run, stages: str) -> list[int]:
+    """Stages without an atom dump: steps, first (the data file's), last
+    (the last break)."""
+    top = run.topology
     steps = []
     for t in str(stages).split(","):
         t = t.strip()
-        if t.lower() in ("first", "all"):
+        if t.lower() == "first":
             steps.append(top.timestep)
         elif t.lower() == "last":
             steps.append(int(run.breaks.step[-1]) if len(run.breaks) else top.timestep)
@@ -58,35 +72,78 @@ def stage_fragments(run: Run, stages: str, gap_tol: float | None = None,
             except ValueError:
                 raise AnalysisError(f"without an atom dump stages are steps, first or last; "
                                     f"not {t!r}") from None
-    keep = set(_panel_choice(len(steps), keep_snapshots))
-    for k, s in enumerate(progress_bar(steps, len(steps), "fragments", progress)):
-        st = run.bonds_at(s)
-        fr = find_fragments(s, top.ids, top.pos, m, r, st.idx, None, gap_tol)
-        out.append((fr, SimpleNamespace(pos=top.pos, radius=r) if k in keep else None))
+    return steps
+
+
+def stage_count(run: Run, stages: str) -> int:
+    return len(run.atom_index.select(stages)) if run.has_dumps else len(data_steps(run, stages))
+
+
+def panel_choice(n: int, maxp: int) -> set[int]:
+    """At most maxp stage numbers out of n, evenly spread, first and last included."""
+    if maxp <= 0 or n == 0:
+        return set()
+    if n <= maxp:
+        return set(range(n))
+    return {int(round(v)) for v in np.linspace(0, n - 1, maxp)}
+
+
+def stage_fragments(run: Run, stages: str, gap_tol: float | None = None,
+                    progress: bool | None = None) -> list[Fragments]:
+    """Fragments of every stage, labels dropped (a list: for scripts and
+    tests; the command line streams instead)."""
+    out = []
+    for fr, _ in iter_stage_fragments(run, stages, gap_tol, progress):
+        fr.labels = None
+        out.append(fr)
     return out
 
 
-def _panel_choice(n: int, maxp: int) -> list[int]:
-    if maxp <= 0 or n == 0:
-        return []
-    if n <= maxp:
-        return list(range(n))
-    return sorted({int(round(v)) for v in np.linspace(0, n - 1, maxp)})
+@dataclass
+class Evolution:
+    """Per-stage numbers kept for the fragmentation plot (a few per stage)."""
+
+    steps: list[int] = field(default_factory=list)
+    count: list[int] = field(default_factory=list)
+    main_fraction: list[float] = field(default_factory=list)
+    separated: list[int] = field(default_factory=list)
+
+    def add(self, fr: Fragments, min_size: int) -> None:
+        big = fr.size >= min_size
+        self.steps.append(fr.step)
+        self.count.append(int(np.sum(big)))
+        self.main_fraction.append(float(fr.mass[0] / fr.mass.sum()))
+        self.separated.append(int(np.sum((fr.status == "separated") & big)))
 
 
-def table_rows(results, min_size: int = 1) -> list[dict]:
-    rows = []
-    for fr, _ in results:
-        for row in fr.rows():
-            if row["particles"] >= min_size or row["fragment"] == 0:
-                rows.append({"step": fr.step, **row})
-    return rows
+def fragments_table(run: Run, stages: str, csv_path: str | Path, min_size: int = 1,
+                    gap_tol: float | None = None, panels: int = 4,
+                    progress: bool | None = None):
+    """Stream the stages: rows written to `csv_path` as each stage is done;
+    returns (Evolution, [(Fragments, snapshot)] of the picture stages)."""
+    keep = panel_choice(stage_count(run, stages), panels)
+    evo = Evolution()
+    shown = []
+    csv_path = Path(csv_path)
+    csv_path.parent.mkdir(parents=True, exist_ok=True)
+    with open(csv_path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=ROW_FIELDS)
+        w.writeheader()
+        for fr, snap in iter_stage_fragments(run, stages, gap_tol, progress, keep):
+            for row in fr.rows():
+                if row["particles"] >= min_size or row["fragment"] == 0:
+                    w.writerow({"step": fr.step, **row})
+            evo.add(fr, min_size)
+            if snap is not None:
+                shown.append((fr, snap))
+            else:
+                fr.labels = None
+    return evo, shown
 
 
-def plot_fragments(run: Run, results, out: Path, dpi: float, panel: float,
+def plot_fragments(evo: Evolution, shown, out: Path, dpi: float, panel: float,
                    min_size: int) -> Path:
-    shown = [(fr, s) for fr, s in results if s is not None]
-    evolution = len(results) > 1
+    evolution = len(evo.steps) > 1
     n = len(shown)
     rmax = max((float(np.max(s.radius)) for _, s in shown), default=0.0)
     extent = common.extent_of([s.pos for _, s in shown], rmax) if shown else None
@@ -106,17 +163,17 @@ def plot_fragments(run: Run, results, out: Path, dpi: float, panel: float,
                 ax.text(fr.x[j], fr.y[j], str(j), fontsize=7, ha="center", va="center",
                         bbox=dict(boxstyle="round,pad=0.15", fc="white", alpha=0.7, lw=0))
     if evolution:
-        steps = np.array([fr.step for fr, _ in results])
-        count = np.array([int(np.sum(fr.size >= min_size)) for fr, _ in results])
-        main = np.array([fr.mass[0] / fr.mass.sum() for fr, _ in results])
         left = (0.1 + n * panel + 0.6) / width
         ax = fig.add_axes([left, 0.15, 3.2 / width, 0.72])
-        ax.step(steps, count, where="post", color="black", label="fragments")
+        ax.step(evo.steps, evo.count, where="post", color="black", label="fragments")
+        ax.step(evo.steps, evo.separated, where="post", color="#777777", ls="--",
+                label="separated")
         ax.set_xlabel("step")
         ax.set_ylabel(f"fragments (>= {min_size} particles)")
+        ax.legend(fontsize=7, loc="center left")
         ax.grid(alpha=0.3)
         ax2 = ax.twinx()
-        ax2.plot(steps, main, color=draw.TENSION_COLOR, lw=1.2)
+        ax2.plot(evo.steps, evo.main_fraction, color=draw.TENSION_COLOR, lw=1.2)
         ax2.set_ylabel("main body mass fraction", color=draw.TENSION_COLOR)
         ax2.set_ylim(0, 1.05)
         ax.set_title("fragmentation", fontsize=10)
@@ -142,16 +199,14 @@ def add_parser(sub, parents) -> None:
 
 def main(args: argparse.Namespace) -> int:
     run = common.run_from_args(args)
-    results = stage_fragments(run, args.stages, args.gap, args.progress, args.panels)
-    rows = table_rows(results, args.min_size)
-    print(common.write_csv(args.csv, rows))
-    for fr, _ in results:
-        big = fr.size >= args.min_size
-        sep = int(np.sum((fr.status == "separated") & big))
-        print(f"step {fr.step}: {int(np.sum(big))} fragment(s) of >= {args.min_size} particles "
-              f"(of {len(fr)}), main body {int(fr.size[0])} particles "
-              f"({fr.mass[0] / fr.mass.sum():.1%} of the mass), {sep} separated")
+    evo, shown = fragments_table(run, args.stages, args.csv, args.min_size, args.gap,
+                                 args.panels, args.progress)
+    print(args.csv)
+    lines = list(zip(evo.steps, evo.count, evo.main_fraction, evo.separated))
+    for step, count, frac, sep in (lines if len(lines) <= 20 else lines[:3] + lines[-3:]):
+        print(f"step {step}: {count} fragment(s) of >= {args.min_size} particles, main body "
+              f"{frac:.1%} of the mass, {sep} separated")
     out = Path(args.out)
-    print(plot_fragments(run, results, out if out.suffix else out.with_suffix(".png"),
+    print(plot_fragments(evo, shown, out if out.suffix else out.with_suffix(".png"),
                          args.dpi, args.panel, args.min_size))
     return 0
