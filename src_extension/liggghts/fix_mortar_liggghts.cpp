@@ -843,7 +843,10 @@ void FixMortar::check_timestep()
                            id, (long long) intact, (long long) (broken_tension + broken_shear), dt,
                            dtc);
   if (vpmax > 0.0) msg += format(", seed eq. (3) Dmin/Vp = %.6g", dmin_all / vpmax);
-  message(msg);
+  // decks that loop over short runs (LIGGGHTS has no fix halt) would repeat
+  // the same line at every setup: print it when it changes
+  if (msg != last_setup_message) message(msg);
+  last_setup_message = msg;
   if (dtcheck == DtCheck::off || !(dt > dtc)) return;
   const std::string problem =
       format("fix %s mortar: timestep %.6g exceeds the critical time step %.6g of the bond "

@@ -133,6 +133,7 @@ class FixMortar : public LAMMPS_NS::Fix {
 
   bigint dtcrit_step;
   double dtcrit_value;
+  std::string last_setup_message;
 
   void parse_bond_coeff(int narg, char **arg);
   void add_create_request(int narg, char **arg);
