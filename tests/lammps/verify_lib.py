@@ -176,3 +176,8 @@ def reference_energy(pos, bonds, vel, radius, mass, kn, ks, dt, nsteps, every=1,
         v += 0.5 * dt * f / mass
         w += 0.5 * dt * tq / inertia
     return np.array(out)
+
+
+def full_text(run):
+    """stdout, log and stderr of a Run, for messages."""
+    return run.stdout + "\n" + run.log + "\n" + run.stderr
