@@ -68,6 +68,9 @@ def make_deck(style, nx, steps, warmup, contacts=False, remove_bonds=False, temp
     for needle in (NO_PAIR, TIMED_MARK):
         if needle not in text:
             raise RuntimeError(f"bench_bonds.DECK changed: no {needle!r}")
+    # per-section CPU use (%CPU column): the machine is shared, so the
+    # figures below are CPU times (wall x %CPU) next to the wall times
+    text = text.replace(TIMED_MARK, "timer           full\n" + TIMED_MARK)
     if contacts:
         # a periodic, slightly overlapping packing (diameter 1.02 at spacing 1):
         # every lattice neighbour stays in contact with or without bonds, so the
@@ -112,10 +115,23 @@ def run(args, name, deck, np_, workdir):
     r["maxrss_mb"] = int(m.group(1)) / 1024.0 if m else None
     cpu = CPU_USE.findall(text)
     r["cpu_use"] = float(cpu[-1]) if cpu else None
+    # timer full: "Section | min | avg | max | %varavg | %CPU | %total"
+    last = text.split("MPI task timing breakdown:")[-1].split("Nlocal")[0]
+    r["cpu_s"] = {}
+    for line in last.splitlines():
+        parts = [x.strip() for x in line.split("|")]
+        if len(parts) >= 7 and parts[0] in ("Pair", "Bond", "Neigh", "Comm", "Output", "Modify", "Other"):
+            try:
+                r["cpu_s"][parts[0]] = float(parts[2]) * float(parts[5]) / 100.0
+            except ValueError:
+                pass
+    r["loop_cpu"] = r["loop"] * (r["cpu_use"] or 100.0) / 100.0 / r["ranks"] * r["ranks"]
     r["wall"] = wall
-    r["ns_particle_step"] = 1e9 * r["loop"] * r["ranks"] / (r["atoms"] * r["steps"])
+    r["ns_particle_step_wall"] = 1e9 * r["loop"] * r["ranks"] / (r["atoms"] * r["steps"])
+    r["ns_particle_step"] = 1e9 * r["loop_cpu"] * r["ranks"] / (r["atoms"] * r["steps"])
     if r["bonds"]:
-        r["ns_bond_step"] = 1e9 * (r["Bond"] or 0.0) * r["ranks"] / (r["bonds"] * r["steps"])
+        r["ns_bond_step_wall"] = 1e9 * (r["Bond"] or 0.0) * r["ranks"] / (r["bonds"] * r["steps"])
+        r["ns_bond_step"] = 1e9 * r["cpu_s"].get("Bond", r["Bond"] or 0.0) * r["ranks"] / (r["bonds"] * r["steps"])
     return r
 
 

@@ -29,7 +29,9 @@ Errors:
     Note that a lattice model's peak strength depends on the resolution
     physically (size effect of the discrete microstructure), so this is the
     difference to the finest discretisation, not a convergence proof;
-  * energy error: |residual| / W_platens of each run itself (exact = 0).
+  * energy: |residual| / W_platens of each run itself (exact = 0 without
+    friction slip), and its dt error |residual(dtfrac) - residual(dtfrac_min)|
+    / W_platens (friction slip at the contacts dissipates for any dt).
 
 Outputs docs/speed_vs_error.md (tables, generated section) and
 docs/figures/speed_vs_error.png; raw numbers in JSON (--json).
@@ -42,6 +44,7 @@ import json
 import math
 import os
 import re
+from concurrent.futures import ThreadPoolExecutor
 import shutil
 import subprocess
 import sys
@@ -81,8 +84,21 @@ RUN_RAMP = re.compile(r"^run\s+\$\{nramp\}\s*$", re.M)
 RUN_LOAD = re.compile(r"^run\s+\$\{nsteps\}\s+upto\s*$", re.M)
 
 
-def energy_deck():
-    text = open(DECK).read()
+def deck_text():
+    """The committed compression deck (git HEAD), else the file: a snapshot,
+    so that edits of inputs/ while the sweep runs do not reach the runs."""
+    try:
+        rel = os.path.relpath(DECK, ROOT)
+        text = subprocess.run(["git", "-C", ROOT, "show", f"HEAD:{rel}"], check=True,
+                              capture_output=True, text=True).stdout
+        rev = subprocess.run(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"], check=True,
+                             capture_output=True, text=True).stdout.strip()
+        return text, f"{rel} at commit {rev}"
+    except (OSError, subprocess.CalledProcessError):
+        return open(DECK).read(), DECK
+
+
+def energy_deck(text):
     m = RUN_RAMP.search(text)
     if not m:
         raise RuntimeError("in.compression: no 'run ${nramp}' line to insert the energy block before")
@@ -100,13 +116,16 @@ def run_deck(args, deck_path, workdir, variables):
         cmd += ["-var", k, str(v)]
     env = dict(os.environ, OMP_NUM_THREADS="1")
     t0 = time.perf_counter()
-    proc = subprocess.run(cmd, cwd=workdir, env=env, stdout=subprocess.PIPE,
-                          stderr=subprocess.STDOUT, universal_newlines=True)
+    proc = subprocess.Popen(cmd, cwd=workdir, env=env, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)
+    _, status, ru = os.wait4(proc.pid, 0)  # this child's own CPU time (runs may overlap)
+    proc.returncode = os.waitstatus_to_exitcode(status)
     wall = time.perf_counter() - t0
+    cpu = ru.ru_utime + ru.ru_stime
     log = open(os.path.join(workdir, "log.lammps")).read()
     if proc.returncode != 0:
         raise RuntimeError(f"run failed in {workdir}:\n" + "\n".join(log.splitlines()[-15:]))
-    return wall, log
+    return wall, cpu, log
 
 
 def loop_time(log):
@@ -154,7 +173,7 @@ def contact_energy(workdir, kn, kt):
     return sum(fn * fn / (2 * kn) + ft * ft / (2 * kt) for fn, ft in last), len(last)
 
 
-def point(args, nx, dtfrac, workdir, energy_path):
+def point(args, nx, dtfrac, workdir, main_path, energy_path):
     a = args.width / nx
     common = {"nx": nx, "a": f"{a:.9e}", "dtfrac": dtfrac, "estage": 1.0, "nstages": 1}
     res = {"nx": nx, "a": a, "dtfrac": dtfrac}
@@ -162,12 +181,13 @@ def point(args, nx, dtfrac, workdir, energy_path):
     best = None
     for rep in range(args.repeat):
         d = os.path.join(workdir, f"nx{nx}_f{dtfrac}_main{rep}")
-        wall, log = run_deck(args, DECK, d, dict(common, epost=2e-5))
-        if best is None or wall < best[0]:
-            best = (wall, log, d)
-    wall, log, d = best
+        wall, cpu, log = run_deck(args, main_path, d, dict(common, epost=2e-5))
+        if best is None or cpu < best[1]:
+            best = (wall, cpu, log, d)
+    wall, cpu, log, d = best
     curve = read_curve(d)
     res["wall"] = wall
+    res["cpu"] = cpu
     res["loop"] = loop_time(log)
     res["E"] = fit_modulus(curve)
     res["peak"] = max(s for _, s in curve)
@@ -179,7 +199,7 @@ def point(args, nx, dtfrac, workdir, energy_path):
     res["bonds"] = int(m.group(1)) if m else None
     # 2. undamped elastic stage: energy balance
     d = os.path.join(workdir, f"nx{nx}_f{dtfrac}_energy")
-    ewall, log = run_deck(args, energy_path, d, dict(common, zeta=0, emax=2e-4, epost=1e-6))
+    ewall, _, log = run_deck(args, energy_path, d, dict(common, zeta=0, emax=2e-4, epost=1e-6))
     res["energy_wall"] = ewall
     g0 = float(re.search(r"^EGRAV0 (\S+)", log, re.M).group(1))
     v = [float(x) for x in re.search(r"^ENERGY (.*)$", log, re.M).group(1).split()]
@@ -215,6 +235,10 @@ def errors(results):
         for q in ("E", "peak"):
             r[f"{q}_dt_error"] = abs(r[q] - ref[q]) / abs(ref[q])
             r[f"{q}_res_error"] = abs(ref[q] - fine[q]) / abs(fine[q])
+        # energy: the residual itself should vanish; friction slip at the
+        # contacts dissipates physically, so the dt error is the change of the
+        # residual against the smallest dt at the same resolution
+        r["energy_dt_error"] = abs(r["energy_residual"] - ref["energy_residual"]) / abs(r["W_platens"])
     return fracs, nxs, at
 
 
@@ -224,16 +248,17 @@ def write_markdown(path, results, fracs, nxs, at, args, machine):
     out.append(f"Specimen width W = {args.width} m, height ~2 W, rate {0.1} 1/s (the deck's default);"
                f" resolutions nx = {', '.join(map(str, nxs))} discs across W. {machine}")
     out.append("")
-    out.append("| nx | a (mm) | discs | bonds | dtfrac | steps | wall (s) | E (GPa) | E dt-err | peak (MPa) | peak dt-err | energy err | E res-err | peak res-err |")
-    out.append("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    out.append("| nx | a (mm) | discs | bonds | dtfrac | steps | CPU (s) | wall (s) | E (GPa) | E dt-err | peak (MPa) | peak dt-err | energy residual | energy dt-err | E res-err | peak res-err |")
+    out.append("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     for nx in nxs:
         for f in fracs:
             r = at.get((nx, f))
             if r is None:
                 continue
             out.append(f"| {nx} | {1e3 * r['a']:.3f} | {r['discs']} | {r['bonds']} | {f} | {r['steps']} | "
-                       f"{r['wall']:.2f} | {r['E']:.3f} | {r['E_dt_error']:.1e} | {r['peak']:.3f} | "
-                       f"{r['peak_dt_error']:.1e} | {r['energy_error']:.1e} | {r['E_res_error']:.1e} | "
+                       f"{r['cpu']:.2f} | {r['wall']:.2f} | {r['E']:.3f} | {r['E_dt_error']:.1e} | {r['peak']:.3f} | "
+                       f"{r['peak_dt_error']:.1e} | {r['energy_error']:.1e} | {r['energy_dt_error']:.1e} | "
+                       f"{r['E_res_error']:.1e} | "
                        f"{r['peak_res_error']:.1e} |")
     out.append("")
     out.append("Energy terms of the undamped elastic-stage runs (J per m of thickness, at strain 2e-4):")
@@ -272,16 +297,20 @@ def plot(path, results, fracs, nxs, at):
     import matplotlib.pyplot as plt
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.6))
     keys = [("E_dt_error", "elastic modulus: dt error"), ("peak_dt_error", "peak strength: dt error"),
-            ("energy_error", "energy balance (undamped elastic stage)")]
+            ("energy_error", "energy residual (undamped elastic stage)")]
     floor = 1e-7
     for ax, (key, title) in zip(axes, keys):
         for nx in nxs:
             pts = [at[(nx, f)] for f in fracs if (nx, f) in at]
             if key != "energy_error":
                 pts = [p for p in pts if p["dtfrac"] != fracs[0]]
-            x = [p["wall"] for p in pts]
+            x = [p["cpu"] for p in pts]
             y = [max(p[key], floor) for p in pts]
-            ax.loglog(x, y, "o-", label=f"nx = {nx}")
+            line, = ax.loglog(x, y, "o-", label=f"nx = {nx}")
+            if key == "energy_error":
+                q = [p for p in pts if p["dtfrac"] != fracs[0]]
+                ax.loglog([p["cpu"] for p in q], [max(p["energy_dt_error"], floor) for p in q], "s--",
+                          mfc="none", color=line.get_color(), label=f"nx = {nx}: dt error")
             for p, xi, yi in zip(pts, x, y):
                 ax.annotate(f"{p['dtfrac']}", (xi, yi), fontsize=7, xytext=(3, 3),
                             textcoords="offset points")
@@ -293,12 +322,12 @@ def plot(path, results, fracs, nxs, at):
                     ax.axhline(max(r[res_key], floor), ls=":", lw=0.8, color="grey")
             ax.text(0.02, 0.02, "dotted: resolution error of coarser nx", transform=ax.transAxes,
                     fontsize=7, color="grey")
-        ax.set_xlabel("wall time of the run to failure (s)")
+        ax.set_xlabel("CPU time of the run to failure (s, 1 rank)")
         ax.set_ylabel("relative error")
         ax.set_title(title, fontsize=10)
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=8)
-    fig.suptitle("Compression test: error against wall time (labels: dt / dt_crit)", fontsize=11)
+    fig.suptitle("Compression test: error against CPU time (labels: dt / dt_crit)", fontsize=11)
     fig.tight_layout()
     os.makedirs(os.path.dirname(path), exist_ok=True)
     fig.savefig(path, dpi=110)
@@ -306,21 +335,24 @@ def plot(path, results, fracs, nxs, at):
 
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--nx", default="12,18,24", help="resolutions: discs across W (default 12,18,24)")
+    p.add_argument("--nx", default="10,14,20", help="resolutions: discs across W (default 10,14,20)")
     p.add_argument("--dtfrac", default="0.05,0.1,0.2,0.4,0.6,0.8",
                    help="dt / dt_crit values, the smallest is the reference")
     p.add_argument("--width", type=float, default=0.04, help="specimen width W (m, default 0.04)")
     p.add_argument("--repeat", type=int, default=1, help="runs of the main deck, fastest counts")
-    p.add_argument("--quick", action="store_true", help="nx 12,18 and dtfrac 0.05,0.2,0.8")
+    p.add_argument("--quick", action="store_true", help="nx 10,14 and dtfrac 0.05,0.2,0.8")
     p.add_argument("--lmp", default=os.path.join(ROOT, "build", "lmp-mortar"))
     p.add_argument("--json", default=os.path.join(ROOT, "docs", "figures", "speed_vs_error.json"))
     p.add_argument("--markdown", default=os.path.join(ROOT, "docs", "speed_vs_error.md"))
     p.add_argument("--png", default=os.path.join(ROOT, "docs", "figures", "speed_vs_error.png"))
     p.add_argument("--keep", metavar="DIR", help="keep the run directories in DIR")
+    p.add_argument("--jobs", type=int, default=1, help="runs at once (default 1)")
+    p.add_argument("--resume", action="store_true",
+                   help="keep the points already in --json, run the missing ones")
     p.add_argument("--from-json", metavar="FILE", help="only redo the table and plot from FILE")
     args = p.parse_args()
     if args.quick:
-        args.nx, args.dtfrac = "12,18", "0.05,0.2,0.8"
+        args.nx, args.dtfrac = "10,14", "0.05,0.2,0.8"
     nxs = [int(x) for x in args.nx.split(",")]
     fracs = [float(x) for x in args.dtfrac.split(",")]
     machine = (f"Machine: {os.cpu_count()} cores, load average at start "
@@ -330,18 +362,34 @@ def main():
         results, machine = data["results"], data.get("machine", machine)
     else:
         workdir = args.keep or tempfile.mkdtemp(prefix="sweep_error.")
-        edeck = os.path.join(workdir, "in.compression_energy")
         os.makedirs(workdir, exist_ok=True)
+        text, source = deck_text()
+        mdeck = os.path.join(workdir, "in.compression")
+        edeck = os.path.join(workdir, "in.compression_energy")
+        with open(mdeck, "w") as f:
+            f.write(text)
         with open(edeck, "w") as f:
-            f.write(energy_deck())
+            f.write(energy_deck(text))
+        machine += f" Deck: {source}."
         results = []
+        if args.resume and os.path.exists(args.json):
+            results = json.load(open(args.json))["results"]
+        os.makedirs(os.path.dirname(args.json), exist_ok=True)
+        todo = [(nx, fr) for nx in sorted(nxs, reverse=True) for fr in fracs
+                if not any(r["nx"] == nx and r["dtfrac"] == fr for r in results)]
         try:
-            for nx in nxs:
-                for fr in fracs:
-                    r = point(args, nx, fr, workdir, edeck)
+            # --jobs runs at once: each run's CPU time is its own (wait4), the
+            # wall time then includes the sharing of the cores
+            with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
+                futures = [pool.submit(point, args, nx, fr, workdir, mdeck, edeck) for nx, fr in todo]
+                for fut in futures:
+                    r = fut.result()
                     results.append(r)
-                    print(f"nx {nx:3d} dtfrac {fr:5.2f}: wall {r['wall']:7.2f} s  E {r['E']:.4f} GPa  "
-                          f"peak {r['peak']:.3f} MPa  energy err {r['energy_error']:.2e}", flush=True)
+                    json.dump({"machine": machine, "width": args.width, "results": results},
+                              open(args.json, "w"), indent=1)
+                    print(f"nx {r['nx']:3d} dtfrac {r['dtfrac']:5.2f}: cpu {r['cpu']:7.2f} s wall {r['wall']:7.2f} s"
+                          f"  E {r['E']:.4f} GPa  peak {r['peak']:.3f} MPa  energy err {r['energy_error']:.2e}",
+                          flush=True)
         finally:
             if not args.keep:
                 shutil.rmtree(workdir, ignore_errors=True)
