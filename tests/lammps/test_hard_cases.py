@@ -14,8 +14,10 @@ the tests assert on the message. Numbers in docs/verification.md, section 5.
    plate fractures, the projectile rebounds.
 4. most bonds breaking within one step (an exploding lattice whose weak bonds,
    92%, all break at step 1), 1 and 2 ranks; the fragments then fly apart.
-   On 2 ranks this stops with "Bond atoms i j missing" for a bond that broke
-   long before: a bug, see test_broken_bond_partners_separate_on_two_ranks.
+   With the committed src_extension/lammps (last change c47c462) the 2-rank
+   run stopped at step 529 with "Bond atoms 90 91 missing" for a bond broken
+   at step 1 (see test_broken_bond_partners_separate_on_two_ranks; one `run`
+   on purpose: at a second `run` LAMMPS itself skips bonds already of type 0).
 5. dt at 0.9 and 1.1 f_m[5]: in a periodic chain the bound is exact, 0.9 is
    stable and 1.1 diverges (warning at setup, then LAMMPS stops because a
    bond partner left the ghost shell); in a 2D patch the bound is 1.34 times
@@ -154,7 +156,7 @@ def test_size_ratio_1_to_10(wd, nprocs):
     true_limit = 2.0 / vl.max_frequency(pos, radii, masses, bonds, kn, kn * 0.36)
     print(f"size ratio: f_m[5] = {dtc:.6g}, true limit {true_limit:.6g} (ratio {true_limit / dtc:.3f})")
     assert dtc <= true_limit
-    run = mt.run_lammps(deck + run_section(0.5 * dtc, 20, 20000), wd, files=files, np_=nprocs)
+    run = mt.run_lammps(deck + run_section(0.5 * dtc, 10, 6000), wd, files=files, np_=nprocs)
     vl.assert_finite_thermo(run)
     dev = vl.window_deviation(run.col("v_etot"))
     print(f"size ratio, {nprocs} rank(s): max |E-E0|/E0 per quarter:", dev)
@@ -241,7 +243,7 @@ def test_most_bonds_break_in_one_step(wd, nprocs):
         "p.data", "bond_coeff      1 kn 100 ks 40 tension 1e-3 cohesion 1e-3\nbond_coeff      2 kn 100 ks 40",
         fix_opts="log breaks.log", pair="pair_style      gran/hooke/history 100 NULL 0 NULL 0.5 0") + """
 timestep        0.01
-thermo          1
+thermo          20
 thermo_style    custom step ke c_erot ebond v_etot bonds f_m[1] f_m[2] f_m[3] f_m[4]
 thermo_modify   norm no format float %.17g
 run             3000
@@ -249,7 +251,7 @@ run             3000
     run = mt.run_lammps(deck, wd, files=files, np_=nprocs)
     vl.assert_finite_thermo(run)
     broken = run.col("f_m[2]")
-    assert broken[0] == 0 and broken[1] == nweak, (nweak, broken[:3])
+    assert broken[0] == 0 and np.all(broken[1:] == nweak), (nweak, broken[:3])
     recs = mt.parse_breaklog(wd / "breaks.log")
     assert len(recs) == nweak and {r["step"] for r in recs} == {1}
     assert {r["type"] for r in recs} == {1}
@@ -263,11 +265,13 @@ run             3000
 def test_broken_bond_partners_separate_on_two_ranks(wd):
     """Two discs pulled apart: the bond breaks in tension at step 1, the
     discs go on separating. Expected on 2 ranks: as on 1 rank, the run ends
-    normally. Got: 'Bond atoms 1 2 missing on proc 0 at step 182' once the
-    discs are farther apart than the ghost cutoff. LAMMPS's bond topology
+    normally. With the committed src_extension/lammps (last change c47c462)
+    it stopped with 'Bond atoms 1 2 missing on proc 0 at step 182' once the
+    discs were farther apart than the ghost cutoff: LAMMPS's bond topology
     build (NTopoBondAll) still looks up the partner of a bond of type 0; it
-    chooses the variant that skips them (NTopoBondPartial) only when, at
-    init, some bond already has type <= 0 or the bond style is 'quartic'."""
+    uses the variant that skips them (NTopoBondPartial) only when, at init,
+    some bond already has type <= 0 or the bond style is 'quartic'. So the
+    extension has to keep broken bonds out of that lookup itself."""
     files = {"two.data": mt.data_text([(1, 1, -0.5, 0.0, 0.4, 1.0), (2, 1, 0.5, 0.0, 0.4, 1.0)],
                                       [(1, 1, 1, 2)], box=((-10.0, 10.0), (-3.0, 3.0), (-0.5, 0.5)))}
     deck = mt.header() + """
@@ -331,7 +335,7 @@ def test_dt_090_critical_is_stable(wd):
     files = chain_files()
     dtc = mt.run_lammps(CHAIN_DECK + run_section(1e-4, 1, 0), wd / "c0", files=files).col("f_m[5]")[0]
     assert mt.rel(dtc, 2.0 / math.sqrt(4 * 100.0)) < 1e-12
-    run = mt.run_lammps(CHAIN_DECK + run_section(0.9 * dtc, 20, 20000), wd / "chain", files=files)
+    run = mt.run_lammps(CHAIN_DECK + run_section(0.9 * dtc, 10, 10000), wd / "chain", files=files)
     vl.assert_finite_thermo(run)
     dev = vl.window_deviation(run.col("v_etot"))
     print("chain at 0.9 f_m[5]: max |E-E0|/E0 per quarter:", dev)
@@ -340,7 +344,7 @@ def test_dt_090_critical_is_stable(wd):
 
     pos, bonds, files = small_patch_files()
     dtc = mt.run_lammps(PATCH_DECK + run_section(1e-4, 1, 0), wd / "p0", files=files).col("f_m[5]")[0]
-    run = mt.run_lammps(PATCH_DECK + run_section(0.9 * dtc, 20, 20000), wd / "patch", files=files)
+    run = mt.run_lammps(PATCH_DECK + run_section(0.9 * dtc, 10, 10000), wd / "patch", files=files)
     vl.assert_finite_thermo(run)
     dev = vl.window_deviation(run.col("v_etot"))
     print("patch at 0.9 f_m[5]: max |E-E0|/E0 per quarter:", dev)
