@@ -232,8 +232,23 @@ void FixMortar::parse_bond_coeff(int narg, char **arg)
   if (narg < 3 || narg % 2 == 0)
     fail_all(format("fix_modify %s bond_coeff: expected 'N keyword value ...', got %d arguments",
                     id, narg));
-  int ilo, ihi;
-  force->bounds(arg[0], nbondtypes, ilo, ihi);
+  // N, *, M*, *N or M*N, as bond_coeff takes it
+  int ilo = -1, ihi = -1;
+  {
+    const std::string t = arg[0];
+    const size_t star = t.find('*');
+    char *end = NULL;
+    if (star == std::string::npos) {
+      ilo = ihi = static_cast<int>(strtol(t.c_str(), &end, 10));
+      if (t.empty() || *end != '\0') ilo = ihi = -1;
+    } else {
+      const std::string lo = t.substr(0, star), hi = t.substr(star + 1);
+      ilo = lo.empty() ? 1 : static_cast<int>(strtol(lo.c_str(), &end, 10));
+      if (!lo.empty() && *end != '\0') ilo = -1;
+      ihi = hi.empty() ? nbondtypes : static_cast<int>(strtol(hi.c_str(), &end, 10));
+      if (!hi.empty() && *end != '\0') ihi = -1;
+    }
+  }
   if (ilo < 1 || ihi > nbondtypes || ilo > ihi)
     fail_all(format("fix_modify %s bond_coeff: bond type '%s' is not in 1..%d (set the number "
                     "of types with the fix's bondtypes keyword)", id, arg[0], nbondtypes));

@@ -97,7 +97,8 @@ def run(engine, deck, workdir, np_=1, files=None, name="in.deck", check=True, ti
         cmd = ["mpirun", "--oversubscribe", "-np", str(np_)] + cmd
     env = dict(os.environ)
     env.update(MPI_ENV)
-    proc = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=timeout,
+    proc = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, errors="replace",
+                          timeout=timeout,
                           env=env)
     r = Run(workdir, proc.stdout, proc.stderr, proc.returncode, logname)
     if check:
@@ -227,6 +228,7 @@ class Scene:
 
     def __init__(self, atoms, box, dt, contact=None, gravity=0.0, floor=None, skin=None,
                  coeffs=None, bonds=(), units="si", ntypes=1, mortar_fix="", newton="off",
+                 boundary="f f p",
                  extra_lammps="", extra_liggghts="", disc=True):
         self.atoms = atoms
         self.box = box
@@ -241,7 +243,8 @@ class Scene:
         self.units = units
         self.ntypes = ntypes
         self.mortar_fix = mortar_fix
-        self.newton = newton
+        self.newton = newton          # LAMMPS only (on when there are bonds)
+        self.boundary = boundary
         self.extra_lammps = extra_lammps
         self.extra_liggghts = extra_liggghts
         self.disc = disc
@@ -267,8 +270,10 @@ def lammps_deck(scene, run_text, dump_every=None, dump_cols="id x y vx vy omegaz
                 thermo_text=""):
     lo, hi = scene.box
     c = scene.contact
+    # LAMMPS: bond_style mortar requires newton_bond on
+    newton = "on" if scene.coeffs else scene.newton
     lines = [f"units {scene.units}", "dimension 2", "atom_style hybrid sphere bond",
-             "atom_modify map array", "boundary f f p", f"newton {scene.newton}",
+             "atom_modify map array", f"boundary {scene.boundary}", f"newton {newton}",
              "comm_modify vel yes",
              f"region box block {lo[0]!r} {hi[0]!r} {lo[1]!r} {hi[1]!r} -0.5 0.5 units box",
              f"create_box {scene.ntypes} box bond/types {max(1, len(scene.coeffs))} "
@@ -317,8 +322,9 @@ def liggghts_deck(scene, run_text, dump_every=None, dump_cols="id x y vx vy omeg
     def matrix(value):
         return " ".join([repr(float(value))] * (n * n))
 
+    # LIGGGHTS: pair gran with history requires newton pair off
     lines = [f"units {scene.units}", "dimension 2", "atom_style sphere",
-             "atom_modify map array", "boundary f f p", f"newton {scene.newton}",
+             "atom_modify map array", f"boundary {scene.boundary}", "newton off",
              "communicate single vel yes",
              f"region box block {lo[0]!r} {hi[0]!r} {lo[1]!r} {hi[1]!r} -0.5 0.5 units box",
              f"create_box {n} box", _atoms_lines(scene, "liggghts"), _groups(scene)]

@@ -1,0 +1,87 @@
+"""The mortar model in LIGGGHTS (fix mortar, liggghts-mortar) against the
+LAMMPS version (bond_style mortar + create_bonds + fix mortar, lmp-mortar)
+on the same bonded patch: same trajectories to round-off, same breaks
+(step, pair, mode), same counts and critical time step.
+
+The discs either do not touch (radius 0.45 at spacing 1: bonds only) or
+touch (radius 0.5) with frictionless, tangentially undamped contacts, where
+the two engines' contact laws coincide (see test_contacts_crosscheck.py for
+where they differ). Both engines' forces are summed in different orders, so
+"round-off" is a few 1e-13 after thousands of steps.
+"""
+import numpy as np
+import pytest
+
+import lgtest as lg
+
+THERMO = ("thermo_style custom step f_m[1] f_m[2] f_m[3] f_m[4] f_m[5] ke\n"
+          "thermo_modify norm no format float %.17g\nthermo 100\n")
+
+
+def patch(radius, coeff, seed=7, nx=6, ny=5):
+    pts = lg.hex_patch(nx, ny, 1.0)
+    rng = np.random.default_rng(seed)
+    atoms = [dict(id=k + 1, type=1, x=p[0], y=p[1], r=radius, m=1.0 + 0.2 * rng.uniform(),
+                  vx=rng.normal(0, 0.02), vy=rng.normal(0, 0.02), wz=rng.normal(0, 0.05))
+             for k, p in enumerate(pts)]
+    return lg.Scene(atoms, ((-2.0, -2.0), (nx + 2.0, ny + 2.0)), 0.002,
+                    contact=dict(kn=2000.0, kt=500.0, gn=5.0, gt=0.0, mu=0.0), units="lj",
+                    coeffs={1: coeff}, bonds=[("all", "all", 1, 0.0, 1.05)],
+                    mortar_fix="log breaks.log", skin=0.3)
+
+
+CASES = {
+    "bonds-only-vp-damped": (0.45, "vp 30 vs 17 tension 0.8 cohesion 1.5 friction 0.3 damp 0.05"),
+    "bonds-only-kn-undamped": (0.45, "kn 900 ks 300 tension 0.3 cohesion 0.25 friction 0.5"),
+    "bonds-and-contacts": (0.5, "vp 30 vs 17 tension 0.6 cohesion 1.0 friction 0.3 damp 0.05"),
+}
+
+
+def run_pair_of_engines(tmp_path, scene, nsteps, np_=1):
+    dump_cols = "id x y vx vy omegaz fx fy tqz"
+    out = {}
+    for eng, writer in (("lammps", lg.lammps_deck), ("liggghts", lg.liggghts_deck)):
+        r = lg.run(eng, writer(scene, f"run {nsteps}", dump_every=100, dump_cols=dump_cols,
+                               thermo_text=THERMO), tmp_path / eng, np_=np_)
+        out[eng] = dict(run=r, frames=lg.dump_frames(tmp_path / eng / "atoms.dump"),
+                        breaks=lg.parse_breaklog(tmp_path / eng / "breaks.log"))
+    return out
+
+
+def check_same(out, tol_state=1e-10, tol_force=1e-9):
+    A, G = out["lammps"]["frames"], out["liggghts"]["frames"]
+    assert sorted(A) == sorted(G)
+    for step in A:
+        for k in ("x", "y", "vx", "vy", "omegaz"):
+            assert np.max(np.abs(A[step][k] - G[step][k])) < tol_state, (step, k)
+        for k in ("fx", "fy", "tqz"):
+            assert np.max(np.abs(A[step][k] - G[step][k])) < tol_force, (step, k)
+    ba, bg = out["lammps"]["breaks"], out["liggghts"]["breaks"]
+    assert [(b["step"], b["id1"], b["id2"], b["mode"], b["type"]) for b in ba] == \
+        [(b["step"], b["id1"], b["id2"], b["mode"], b["type"]) for b in bg]
+    for a, g in zip(ba, bg):
+        assert abs(a["fn"] - g["fn"]) <= 1e-8 * max(1.0, abs(a["fn"]))
+        assert abs(a["fs"] - g["fs"]) <= 1e-8 * max(1.0, abs(a["fs"]))
+        assert abs(a["x"] - g["x"]) < 1e-9 and abs(a["y"] - g["y"]) < 1e-9
+    ta, tg = out["lammps"]["run"].blocks[-1], out["liggghts"]["run"].blocks[-1]
+    assert np.array_equal(ta[:, :5], tg[:, :5])                # step, intact, broken, t, s
+    assert np.allclose(ta[:, 5], tg[:, 5], rtol=1e-12, atol=0)  # dt_crit
+    return len(ba)
+
+
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_same_as_lammps(tmp_path, case):
+    radius, coeff = CASES[case]
+    out = run_pair_of_engines(tmp_path, patch(radius, coeff), 3000)
+    nbreak = check_same(out)
+    assert nbreak >= 2, "the scene should break bonds"
+    assert out["liggghts"]["run"].blocks[-1][-1, 1] + nbreak == \
+        out["liggghts"]["run"].blocks[0][0, 1]                 # intact + broken = created
+
+
+def test_same_as_lammps_two_ranks(tmp_path):
+    radius, coeff = CASES["bonds-only-vp-damped"]
+    scene = patch(radius, coeff, nx=10, ny=6)
+    out = run_pair_of_engines(tmp_path, scene, 2000, np_=2)
+    check_same(out)
+    assert "2 by 1 by 1 MPI processor grid" in out["liggghts"]["run"].log
