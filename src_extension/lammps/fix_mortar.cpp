@@ -26,7 +26,7 @@ static constexpr int BREAK_COLUMNS = 9;
 
 FixMortar::FixMortar(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), history_stale(false), history_(nullptr), width(0), dtcheck(DtCheck::warn), log_file(nullptr),
-    breaks_every(0), bonds_every(0), check_every(100), broken_tension(0), broken_shear(0), local_rows(nullptr),
+    breaks_every(0), bonds_every(0), check_every(100), compact_pending(true), broken_tension(0), broken_shear(0), local_rows(nullptr),
     max_local_rows(0), coordination(nullptr), max_coordination(0), dtcrit_step(-1),
     dtcrit_value(0.0)
 {
@@ -203,16 +203,49 @@ void FixMortar::sync_history()
 void FixMortar::setup_pre_exchange()
 {
   sync_history();
+  compact_pending = true;    // bonds of type 0 may come from a data or restart file
+  remove_broken_bonds();
 }
 
 void FixMortar::pre_exchange()
 {
   sync_history();
+  remove_broken_bonds();
 }
 
 void FixMortar::min_pre_exchange()
 {
   sync_history();
+  remove_broken_bonds();
+}
+
+/* A broken bond has type 0 from the step it breaks. Before the next
+   neighbour build it leaves its owner's bond list altogether (history
+   slots shift with it): LAMMPS's bond-list builder would otherwise still
+   look up the partner, which may have flown out of reach, and stop with
+   "Bond atoms missing". Called only where the bond list is rebuilt next. */
+
+void FixMortar::remove_broken_bonds()
+{
+  if (!compact_pending) return;
+  compact_pending = false;
+  int *num_bond = atom->num_bond;
+  int **bond_type = atom->bond_type;
+  tagint **bond_atom = atom->bond_atom;
+  for (int i = 0; i < atom->nlocal; i++) {
+    int kept = 0;
+    for (int m = 0; m < num_bond[i]; m++) {
+      if (bond_type[i][m] <= 0) continue;
+      if (kept != m) {
+        bond_type[i][kept] = bond_type[i][m];
+        bond_atom[i][kept] = bond_atom[i][m];
+        memcpy(history(i, kept), history(i, m), sizeof(double) * NHISTORY);
+      }
+      kept++;
+    }
+    for (int m = kept; m < num_bond[i]; m++) history(i, m)[PARTNER] = 0.0;
+    num_bond[i] = kept;
+  }
 }
 
 void FixMortar::post_run()
@@ -239,6 +272,7 @@ void FixMortar::record_break(int i, int j, int slot, int type, int mode, double 
   pending.push_back({update->ntimestep, atom->tag[i], atom->tag[j], mid[0], mid[1], mode, fn, fs,
                      type});
   history(i, slot)[PARTNER] = 0.0;    // a later bond in this slot starts afresh
+  compact_pending = true;
 }
 
 /* Counts, log and local array of the breaks of this step (collective). */

@@ -80,6 +80,8 @@ class FixMortar : public Fix {
   int breaks_every, bonds_every;
   int check_every;    // steps between checks for non-finite atom state (0 = off)
   void check_finite();
+  bool compact_pending;    // a bond of this rank broke since the last compaction
+  void remove_broken_bonds();
 
   struct BreakRecord {
     bigint step;
