@@ -141,6 +141,26 @@ def test_fragments_function_on_a_chain():
     assert np.isnan(fr.vx).all()
 
 
+def test_unbonded_atoms_are_not_fragments(tmp_path):
+    """Discs that never had a bond (platens, loose grains) are not pieces of
+    the body, unless asked for."""
+    ids, pos, bonds, mass = patch()
+    n = len(ids)
+    extra = np.array([[100.0, 0.0], [102.0, 0.0]])
+    allpos = np.vstack([pos, extra])
+    allids = np.arange(1, n + 3)
+    synth.write_data(tmp_path / "u.data", allids, np.r_[np.ones(n, np.int64), [2, 2]], allpos,
+                     np.full(n + 2, R), np.r_[mass, [1.0, 1.0]], bonds)
+    for include, expect in ((False, [n]), (True, [n, 1, 1])):
+        run = Run(RunFiles(data=str(tmp_path / "u.data"), warn=False,
+                           include_unbonded=include))
+        top = run.topology
+        fr = find_fragments(0, top.ids, top.pos, top.mass, top.radius,
+                            run.bonds_at(0).idx, include=run.body_mask())
+        assert fr.size.tolist() == expect
+        assert (fr.labels[-2:] == -1).all() != include
+
+
 def test_crack_angle_convention():
     # vertical bond -> horizontal crack (0), horizontal bond -> vertical crack (90)
     assert crack_angle(np.array([0.0]), np.array([1.0]))[0] == pytest.approx(0.0)

@@ -18,6 +18,7 @@ from matplotlib.figure import Figure
 TENSION_COLOR = "#d62728"     # red
 SHEAR_COLOR = "#1f77b4"       # blue
 MAIN_COLOR = "#c8c8c8"
+OUTSIDE_COLOR = "#6e6e6e"
 FRAGMENT_COLORS = ["#e6550d", "#3182bd", "#31a354", "#756bb1", "#e7ba52", "#d6616b",
                    "#17becf", "#8c6d31", "#ce6dbd", "#637939", "#843c39", "#7b4173"]
 TYPE_COLORS = ["#bdbdbd", "#636363", "#9ecae1", "#fdae6b", "#a1d99b", "#bcbddc"]
@@ -51,7 +52,7 @@ def setup_space(ax, extent: Sequence[float], title: str | None = None,
         ax.set_xticks([])
         ax.set_yticks([])
     if title:
-        ax.set_title(title, fontsize=9)
+        ax.set_title(title, fontsize=8)
 
 
 def points_per_unit(ax) -> float:
@@ -89,11 +90,15 @@ def draw_segments(ax, p0: np.ndarray, p1: np.ndarray, colors, width_data, zorder
 
 def fragment_colors(labels: np.ndarray, min_id: np.ndarray) -> np.ndarray:
     """RGBA per atom: the main body (label 0) grey, every other fragment a
-    colour chosen by its smallest atom id (stable from frame to frame)."""
+    colour chosen by its smallest atom id (stable from frame to frame),
+    atoms outside the body (label -1) dark grey."""
     pal = np.array([to_rgba(c) for c in FRAGMENT_COLORS])
     per_frag = pal[np.asarray(min_id) % len(pal)]
-    per_frag[0] = to_rgba(MAIN_COLOR)
-    return per_frag[labels]
+    if len(per_frag):
+        per_frag[0] = to_rgba(MAIN_COLOR)
+    per_frag = np.vstack([per_frag, [to_rgba(OUTSIDE_COLOR)]])
+    lab = np.asarray(labels)
+    return per_frag[np.where(lab < 0, len(per_frag) - 1, lab)]
 
 
 def type_colors(types: np.ndarray) -> np.ndarray:

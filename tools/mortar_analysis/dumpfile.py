@@ -169,7 +169,7 @@ class _Scanner:
                 row = seen_lines - tail.count(b"\n") + probe[:hit + 1].count(b"\n")
                 raise self.fail(
                     f"truncated frame: the frame at step {step} (line {frame_line}) announces "
-                    f"{n} {kind.lower()} rows but has only {row} before an ITEM line",
+                    f"{n} rows (NUMBER OF {kind}) but has only {row} before an ITEM line",
                     self.lineno + row + 1)
             consumed += end
             got = min(len(nl), remaining)
@@ -187,7 +187,7 @@ class _Scanner:
                     return consumed
             raise self.fail(
                 f"truncated {self.what}: the frame at step {step} (line {frame_line}) "
-                f"announces {n} {kind.lower()} rows, the file ends after {seen_lines}",
+                f"announces {n} rows (NUMBER OF {kind}), the file ends after {seen_lines}",
                 self.lineno + seen_lines + 1)
         f.seek(start + consumed)
         self.lineno += n

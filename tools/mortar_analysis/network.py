@@ -89,7 +89,7 @@ class Fragments:
     body."""
 
     step: int
-    labels: np.ndarray     # (N,) fragment number of each atom
+    labels: np.ndarray     # (N,) fragment number of each atom (-1: not part of the body)
     size: np.ndarray       # particles per fragment
     mass: np.ndarray
     x: np.ndarray          # centre of mass
@@ -115,13 +115,29 @@ class Fragments:
 
 def find_fragments(step: int, ids: np.ndarray, pos: np.ndarray, mass: np.ndarray,
                    radius: np.ndarray, bond_idx: np.ndarray, vel: np.ndarray | None = None,
-                   gap_tol: float | None = None) -> Fragments:
+                   gap_tol: float | None = None, include: np.ndarray | None = None
+                   ) -> Fragments:
     """Fragments of atoms (sorted by id) joined by intact bonds `bond_idx`.
 
-    gap_tol: a piece whose smallest surface gap to the main body exceeds it
-    is 'separated', otherwise 'cracked' (broken off but still in place);
-    default 0.2 x the median diameter."""
-    n = len(ids)
+    include: boolean mask of the atoms that belong to the body (default
+    all); the others get label -1 and take no part (e.g. platen discs that
+    never had a bond). gap_tol: a piece whose smallest surface gap to the
+    main body exceeds it is 'separated', otherwise 'cracked' (broken off but
+    still in place); default 0.2 x the median diameter."""
+    n_all = len(ids)
+    if include is not None and not np.all(include):
+        sub = np.flatnonzero(include)
+        remap = np.full(n_all, -1, np.int64)
+        remap[sub] = np.arange(len(sub))
+        e = remap[np.asarray(bond_idx, np.int64).reshape(-1, 2)]
+        e = e[(e >= 0).all(axis=1)]
+        fr = find_fragments(step, ids[sub], pos[sub], mass[sub], radius[sub], e,
+                            None if vel is None else vel[sub], gap_tol)
+        labels = np.full(n_all, -1, np.int64)
+        labels[sub] = fr.labels
+        fr.labels = labels
+        return fr
+    n = n_all
     raw = components(n, bond_idx)
     nraw = int(raw.max()) + 1 if n else 0
     m_raw = np.bincount(raw, weights=mass, minlength=nraw)

@@ -31,6 +31,7 @@ class RunFiles:
     mdanalysis_data: bool = True
     progress: bool | None = None
     warn: bool = True
+    include_unbonded: bool = False     # count never-bonded atoms (platens) as fragments
 
 
 class Run:
@@ -44,6 +45,7 @@ class Run:
         self._breaks: BreakSet | None = None
         self._atom_index: DumpIndex | None = None
         self._warned: set[str] = set()
+        self._body: np.ndarray | None = None
 
     def warn(self, msg: str) -> None:
         if self.files.warn and msg not in self._warned:
@@ -158,10 +160,25 @@ class Run:
                       f"step {step}: all bonds of the topology are taken as intact")
         return state_from_breaks(self.topology, self.breaks, step)
 
-    def fragments(self, snap: Snapshot, gap_tol: float | None = None) -> Fragments:
-        state = self.bonds_at(snap.step)
+    def body_mask(self) -> np.ndarray | None:
+        """Atoms that take part in fragment analysis: those with a bond in
+        the topology (discs that never had a bond, such as platens or loose
+        grains, are not pieces of the body), unless include_unbonded."""
+        if self.files.include_unbonded:
+            return None
+        if self._body is None:
+            top = self.topology
+            mask = np.zeros(top.natoms, bool)
+            if len(top.bonds):
+                mask[top.index(top.bonds.ravel())] = True
+            self._body = mask if (mask.any() and not mask.all()) else np.ones(0, bool)
+        return self._body if len(self._body) else None
+
+    def fragments(self, snap: Snapshot, gap_tol: float | None = None,
+                  state: BondState | None = None) -> Fragments:
+        state = state if state is not None else self.bonds_at(snap.step)
         return find_fragments(snap.step, snap.ids, snap.pos, snap.mass, snap.radius, state.idx,
-                              snap.vel, gap_tol)
+                              snap.vel, gap_tol, self.body_mask())
 
     def reference_positions(self) -> np.ndarray:
         return self.topology.pos

@@ -12,7 +12,7 @@ import numpy as np
 from .. import draw
 from ..bonddump import BreakSet, TENSION
 from ..dumpfile import Box
-from ..network import BondState, find_fragments
+from ..network import BondState
 from ..run import Run, RunFiles
 from ..trajectory import Snapshot
 
@@ -40,6 +40,9 @@ def input_parser() -> argparse.ArgumentParser:
                    help="coordinate columns to use (auto: the first of x, xu, xs, xsu)")
     g.add_argument("--density", type=float, default=1.0,
                    help="without a data file: mass = density x disc area (default 1)")
+    g.add_argument("--include-unbonded", action="store_true",
+                   help="count discs that never had a bond (platens, loose grains) as "
+                   "fragments too")
     o = p.add_argument_group("output")
     pg = o.add_mutually_exclusive_group()
     pg.add_argument("--progress", dest="progress", action="store_true", default=None,
@@ -53,7 +56,7 @@ def run_from_args(args: argparse.Namespace) -> Run:
     return Run(RunFiles(data=args.data, dumps=args.dump, bonds=args.bonds, breaks=args.breaks,
                         log=args.log, atom_style=args.atom_style, engine=args.engine,
                         coords=args.coords, density=args.density, progress=args.progress,
-                        warn=not args.quiet))
+                        warn=not args.quiet, include_unbonded=args.include_unbonded))
 
 
 def bond_segments(pos: np.ndarray, idx: np.ndarray, box: Box | None
@@ -98,7 +101,7 @@ def disc_colors(run: Run, sd: StageData, mode: str):
     """(RGBA per disc, (norm, cmap, label) for a colour bar or None)."""
     s = sd.snap
     if mode == "fragment":
-        fr = find_fragments(s.step, s.ids, s.pos, s.mass, s.radius, sd.bonds.idx)
+        fr = run.fragments(s, state=sd.bonds)
         return draw.fragment_colors(fr.labels, fr.min_id), None
     if mode == "type":
         return draw.type_colors(s.types), None
@@ -161,7 +164,7 @@ def draw_cracks(ax, run: Run, sd: StageData) -> None:
     tension, blue: shear)."""
     s = sd.snap
     d = float(np.median(2 * s.radius))
-    fr = find_fragments(s.step, s.ids, s.pos, s.mass, s.radius, sd.bonds.idx)
+    fr = run.fragments(s, state=sd.bonds)
     colors = draw.fragment_colors(fr.labels, fr.min_id)
     colors[:, :3] = 1.0 - 0.35 * (1.0 - colors[:, :3])       # lightened
     draw.draw_discs(ax, s.pos, s.radius, colors, edgecolor="#c8c8c8", linewidth=0.2)

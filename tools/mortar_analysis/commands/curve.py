@@ -64,8 +64,6 @@ def make_curve(source: str, xcol: str, ycol: str, out: str | Path, y2: str | Non
     ax.plot(x, y, color="black", lw=1.3, label=t.resolve(ycol))
     ax.plot([x[k]], [y[k]], "o", ms=8, mfc="none", mec=draw.TENSION_COLOR, mew=2,
             label=f"peak {y[k]:.4g} at {x[k]:.4g}")
-    ax.annotate(f"peak {y[k]:.4g}", (x[k], y[k]), textcoords="offset points", xytext=(8, 6),
-                fontsize=8, color=draw.TENSION_COLOR)
     if stages:
         st = t.col("Step")
         for s in stages:

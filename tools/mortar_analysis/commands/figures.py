@@ -46,7 +46,7 @@ def make_figures(run: Run, stages: str | Sequence[str], kinds: Sequence[str], ou
         fmax = max((float(np.max(np.abs(sd.bonds.fn))) for sd in data if len(sd.bonds)),
                    default=1.0) or 1.0
     aspect = (extent[3] - extent[2]) / (extent[1] - extent[0])
-    title_h, bar_w = 0.3, 0.55
+    title_h, bar_w = 0.4, 0.55
     cell_w, cell_h = panel, panel * aspect
     out = Path(out)
     written: list[Path] = []
@@ -66,11 +66,9 @@ def make_figures(run: Run, stages: str | Sequence[str], kinds: Sequence[str], ou
                 left = (0.1 + cc * cell_w) / width
                 bottom = (height - (rr + 1) * (cell_h + title_h)) / height
                 ax = fig.add_axes([left, bottom, cell_w / width * 0.97, cell_h / height])
-                title = f"{kind}, step {sd.snap.step}"
-                if kind == "springs":
-                    title += f" ({len(sd.bonds)} springs)"
-                elif kind == "cracks":
-                    title += f" ({len(sd.broken)} broken)"
+                info = {"particles": "particles", "springs": f"{len(sd.bonds)} springs",
+                        "forces": "normal forces", "cracks": f"{len(sd.broken)} broken"}[kind]
+                title = f"step {sd.snap.step}\n{info}"
                 draw.setup_space(ax, extent, title)
                 if kind == "particles":
                     bar = common.draw_particles(ax, run, sd, color)

@@ -51,7 +51,7 @@ def iter_stage_fragments(run: Run, stages: str, gap_tol: float | None = None,
     m = top.mass if top.mass is not None else np.pi * r ** 2
     for k, s in enumerate(progress_bar(data_steps(run, stages), None, "fragments", progress)):
         st = run.bonds_at(s)
-        fr = find_fragments(s, top.ids, top.pos, m, r, st.idx, None, gap_tol)
+        fr = find_fragments(s, top.ids, top.pos, m, r, st.idx, None, gap_tol, run.body_mask())
         yield fr, (SimpleNamespace(pos=top.pos, radius=r) if k in keep else None)
 
 
@@ -168,6 +168,8 @@ def plot_fragments(evo: Evolution, shown, out: Path, dpi: float, panel: float,
         ax.step(evo.steps, evo.count, where="post", color="black", label="fragments")
         ax.step(evo.steps, evo.separated, where="post", color="#777777", ls="--",
                 label="separated")
+        from matplotlib.ticker import MaxNLocator
+        ax.yaxis.set_major_locator(MaxNLocator(integer=True))
         ax.set_xlabel("step")
         ax.set_ylabel(f"fragments (>= {min_size} particles)")
         ax.legend(fontsize=7, loc="center left")

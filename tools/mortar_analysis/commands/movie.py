@@ -61,7 +61,7 @@ class GifWriter:
     def write(self, rgba: memoryview) -> None:
         from PIL import Image
         im = Image.frombuffer("RGBA", self.size, bytes(rgba), "raw", "RGBA", 0, 1)
-        self.frames.append(im.convert("RGB").convert("P", palette=Image.ADAPTIVE, colors=128))
+        self.frames.append(im.convert("RGB").convert("P", palette=Image.ADAPTIVE, colors=64))
 
     def close(self) -> None:
         if not self.frames:

@@ -87,8 +87,11 @@ def frame_table(run: Run, thermo_column: str | None = None, fragments: bool = Tr
                 pairs = st.pairs
             idx = np.column_stack([top.index(pairs[:, 0]), top.index(pairs[:, 1])]) \
                 if len(pairs) else np.empty((0, 2), np.int64)
+            body = run.body_mask()
             lab = components(top.natoms, idx)
-            row["fragments"] = int(lab.max()) + 1 if len(lab) else 0
+            if body is not None:
+                lab = lab[body]
+            row["fragments"] = int(len(np.unique(lab)))
         else:
             row["fragments"] = ""
         row["intact_thermo"] = ("" if th is None or step not in th else int(round(th[step])))
