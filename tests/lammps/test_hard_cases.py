@@ -14,10 +14,11 @@ the tests assert on the message. Numbers in docs/verification.md, section 5.
    plate fractures, the projectile rebounds.
 4. most bonds breaking within one step (an exploding lattice whose weak bonds,
    92%, all break at step 1), 1 and 2 ranks; the fragments then fly apart.
-   With the committed src_extension/lammps (last change c47c462) the 2-rank
-   run stopped at step 529 with "Bond atoms 90 91 missing" for a bond broken
-   at step 1 (see test_broken_bond_partners_separate_on_two_ranks; one `run`
-   on purpose: at a second `run` LAMMPS itself skips bonds already of type 0).
+   Before 5d5c259 (fix mortar removes broken bonds from their owner's list)
+   the 2-rank run stopped at step 529 with "Bond atoms 90 91 missing" for a
+   bond broken at step 1; regression test, with
+   test_broken_bond_partners_separate_on_two_ranks (one `run` on purpose: at
+   a second `run` LAMMPS itself skips bonds already of type 0).
 5. dt at 0.9 and 1.1 f_m[5]: in a periodic chain the bound is exact, 0.9 is
    stable and 1.1 diverges (warning at setup, then LAMMPS stops because a
    bond partner left the ghost shell); in a 2D patch the bound is 1.34 times
@@ -265,9 +266,9 @@ run             3000
 def test_broken_bond_partners_separate_on_two_ranks(wd):
     """Two discs pulled apart: the bond breaks in tension at step 1, the
     discs go on separating. Expected on 2 ranks: as on 1 rank, the run ends
-    normally. With the committed src_extension/lammps (last change c47c462)
-    it stopped with 'Bond atoms 1 2 missing on proc 0 at step 182' once the
-    discs were farther apart than the ghost cutoff: LAMMPS's bond topology
+    normally. Before 5d5c259 it stopped with 'Bond atoms 1 2 missing on
+    proc 0 at step 182' once the discs were farther apart than the ghost
+    cutoff (regression test): LAMMPS's bond topology
     build (NTopoBondAll) still looks up the partner of a bond of type 0; it
     uses the variant that skips them (NTopoBondPartial) only when, at init,
     some bond already has type <= 0 or the bond style is 'quartic'. So the
