@@ -14,7 +14,11 @@ import pytest
 
 import lgtest as lg
 
-THERMO = ("thermo_style custom step f_m[1] f_m[2] f_m[3] f_m[4] f_m[5] ke\n"
+# c_pv: the virial part of the pressure tensor (xx, yy, xy), to which the
+# bonds contribute in both engines
+THERMO = ("compute tt all temp\ncompute pv all pressure tt virial\n"
+          "thermo_style custom step f_m[1] f_m[2] f_m[3] f_m[4] f_m[5] ke c_pv[1] c_pv[2] "
+          "c_pv[4]\n"
           "thermo_modify norm no format float %.17g\nthermo 100\n")
 
 
@@ -66,6 +70,8 @@ def check_same(out, tol_state=1e-10, tol_force=1e-9):
     ta, tg = out["lammps"]["run"].blocks[-1], out["liggghts"]["run"].blocks[-1]
     assert np.array_equal(ta[:, :5], tg[:, :5])                # step, intact, broken, t, s
     assert np.allclose(ta[:, 5], tg[:, 5], rtol=1e-12, atol=0)  # dt_crit
+    scale = np.abs(ta[:, 7:10]).max()
+    assert scale > 0 and np.max(np.abs(ta[:, 7:10] - tg[:, 7:10])) < 1e-9 * scale  # virial
     return len(ba)
 
 
