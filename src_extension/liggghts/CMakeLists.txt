@@ -11,7 +11,8 @@ find_path(LIGGGHTS_INCLUDE_DIR NAMES lammps.h modify.h fix_wall_gran.h
           HINTS ${LIGGGHTS_INCLUDE_DIR_HINT} PATH_SUFFIXES liggghts)
 find_library(LIGGGHTS_LIBRARY NAMES liggghts)
 
-if(NOT LIGGGHTS_INCLUDE_DIR OR NOT LIGGGHTS_LIBRARY)
+if(NOT LIGGGHTS_INCLUDE_DIR OR NOT LIGGGHTS_LIBRARY OR NOT EXISTS "${LIGGGHTS_INCLUDE_DIR}/lammps.h"
+   OR NOT EXISTS "${LIGGGHTS_LIBRARY}")
   message(STATUS "mortar: LIGGGHTS headers or library not found "
                  "(headers: ${LIGGGHTS_INCLUDE_DIR}, library: ${LIGGGHTS_LIBRARY}); "
                  "the LIGGGHTS adapter (liggghts-mortar) is not built. "
