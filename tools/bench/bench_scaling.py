@@ -45,7 +45,7 @@ ROOT = bench_bonds.ROOT
 # lattice sizes: nx = ny discs per row/rows, about 3 bonds per disc
 SIZES = {"10k": 58, "100k": 183, "1M": 578}
 SCALING_NX = 316  # 316 x 316 = ~100k particles (~300k bonds)
-BOND_STEPS = 1.0e8  # bond-steps per timed run (steps = this / bonds, at least MIN_STEPS)
+BOND_STEPS = 3.0e7  # bond-steps per timed run (steps = this / bonds, at least MIN_STEPS)
 MIN_STEPS = 100
 
 # contacts between touching lattice neighbours (diameter 1 = spacing 1):
@@ -106,7 +106,11 @@ def run(args, name, deck, np_, workdir):
     wall = time.perf_counter() - t0
     text = open(log).read() if os.path.exists(log) else ""
     if proc.returncode != 0:
-        raise RuntimeError(f"{name} failed:\n" + "\n".join((text or proc.stdout).splitlines()[-20:]))
+        # a complete log (its closing line written) counts, with a note
+        if "Total wall time" not in text:
+            raise RuntimeError(f"{name} failed:\n" + "\n".join((proc.stdout or text).splitlines()[-20:]))
+        print(f"note: {name} exited with {proc.returncode} after a complete log: "
+              + " | ".join(proc.stdout.splitlines()[-3:])[:300], flush=True)
     r = bench_bonds.parse_log(text)
     mem = MEMORY.findall(text)
     r["mem_max_mb"] = float(mem[-1][2]) if mem else None
@@ -143,8 +147,8 @@ def fastest(runs, key):
     return best
 
 
-def steps_for(nx):
-    return max(MIN_STEPS, int(round(BOND_STEPS / (3.0 * nx * nx), -1)))
+def steps_for(nx, bond_steps=BOND_STEPS):
+    return max(MIN_STEPS, int(round(bond_steps / (3.0 * nx * nx), -1)))
 
 
 def linear_fit(xs, ys):
@@ -160,13 +164,18 @@ def linear_fit(xs, ys):
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--sizes", default="10k,100k,1M")
-    p.add_argument("--repeat", type=int, default=3, help="runs per variant, fastest counts (1M: at most 2)")
+    p.add_argument("--repeat", type=int, default=3, help="runs per variant, fastest counts (1M: 1)")
+    p.add_argument("--bond-steps", type=float, default=BOND_STEPS,
+                   help="bond-steps per timed run (steps = this / bonds, at least 100)")
+    p.add_argument("--scaling-steps", type=int, default=200, help="timed steps of the scaling runs")
     p.add_argument("--parts", default="bonds,step,scaling", help="subset of bonds,step,scaling")
     p.add_argument("--lmp", default=os.path.join(ROOT, "build", "lmp-mortar"))
     p.add_argument("--mpirun", default=shutil.which("mpirun") or "mpirun")
     p.add_argument("--json", default=os.path.join(ROOT, "docs", "figures", "bench_scaling.json"))
     p.add_argument("--markdown", help="write the tables (markdown) to this file")
     p.add_argument("--keep", metavar="DIR")
+    p.add_argument("--resume", action="store_true",
+                   help="keep the sizes and parts already in --json, run the missing ones")
     args = p.parse_args()
     sizes = args.sizes.split(",")
     parts = args.parts.split(",")
@@ -175,12 +184,19 @@ def main():
     load0 = os.getloadavg()
     out = {"machine": {"cores": os.cpu_count(), "load_at_start": load0}, "bonds": {}, "step": {},
            "scaling": {}}
+    if args.resume and os.path.exists(args.json):
+        old = json.load(open(args.json))
+        for k in ("bonds", "step", "scaling"):
+            out[k] = old.get(k, {})
+        out["bonds"].pop("fit", None)
     t_start = time.time()
     try:
         for size in sizes:
+            if all(size in out[k] for k in ("bonds", "step") if k in parts):
+                continue
             nx = SIZES[size]
-            steps = steps_for(nx)
-            rep = min(args.repeat, 2) if size == "1M" else args.repeat
+            steps = steps_for(nx, args.bond_steps)
+            rep = 1 if size == "1M" else args.repeat
             variants = {}
             if "bonds" in parts:
                 for style in ("harmonic", "mortar"):
@@ -204,9 +220,11 @@ def main():
             if "step" in parts:
                 out["step"][size] = {"bonded": best_loop["step_bonded"],
                                      "contacts": best_loop["step_contacts"]}
-        if "scaling" in parts:
+            os.makedirs(os.path.dirname(args.json), exist_ok=True)
+            json.dump(out, open(args.json, "w"), indent=1)
+        if "scaling" in parts and not out["scaling"]:
             nx = SCALING_NX
-            steps = 500
+            steps = args.scaling_steps
             deck = make_deck("mortar", nx, steps, 10, contacts=True)
             runs = []
             for k in range(args.repeat):

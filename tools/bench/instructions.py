@@ -6,6 +6,7 @@ counts instructions (repeatable whatever else the machine is doing), and
 reports the count of the bond force routine divided by bonds x steps.
 
     /usr/bin/python3 tools/bench/instructions.py [--nx 60 --ny 40 --steps 300]
+    /usr/bin/python3 tools/bench/instructions.py --step --nx 40 --steps 200   # whole step
 """
 import argparse
 import os
@@ -42,13 +43,48 @@ def instructions(style: str, args: argparse.Namespace, workdir: str) -> float:
     return total / (bonds * args.steps)
 
 
+def step_instructions(variant: str, args: argparse.Namespace, workdir: str) -> float:
+    """Instructions per particle per step of the whole time-step loop
+    (Verlet::run only: no set-up) of bench_scaling's bonded / contacts-only
+    decks (same periodic packing, mortar bonds + gran/hooke/history or
+    gran/hooke/history alone)."""
+    import bench_scaling  # noqa: E402  (the whole-step decks)
+    if variant == "bonded":
+        deck = bench_scaling.make_deck("mortar", args.nx, args.steps, 0, contacts=True)
+    else:
+        deck = bench_scaling.make_deck("harmonic", args.nx, args.steps, 0, contacts=True, remove_bonds=True)
+    path = os.path.join(workdir, f"in.step_{variant}")
+    with open(path, "w") as f:
+        f.write(deck)
+    out = os.path.join(workdir, f"callgrind.step_{variant}")
+    log = os.path.join(workdir, f"log.step_{variant}")
+    subprocess.run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}",
+                    "--toggle-collect=*Verlet::run*", args.lmp, "-in", path, "-log", log, "-screen", "none"],
+                   check=True, cwd=workdir, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    report = subprocess.run(["callgrind_annotate", out], check=True, capture_output=True, text=True).stdout
+    m = re.search(r"^\s*([0-9,]+)\s+(\(100.0%\)\s+)?PROGRAM TOTALS", report, re.M)
+    total = int(m.group(1).replace(",", ""))
+    atoms = int(re.findall(r"with (\d+) atoms", open(log).read())[-1])
+    return total / (atoms * args.steps)
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--nx", type=int, default=60)
     p.add_argument("--ny", type=int, default=40)
     p.add_argument("--steps", type=int, default=300)
+    p.add_argument("--step", action="store_true",
+                   help="whole step instead: bonded (mortar + contacts) against contacts only, "
+                        "per particle per step, on an nx x nx periodic packing")
     p.add_argument("--lmp", default=os.path.join(bench_bonds.ROOT, "build", "lmp-mortar"))
     args = p.parse_args()
+    if args.step:
+        with tempfile.TemporaryDirectory() as workdir:
+            counts = {v: step_instructions(v, args, workdir) for v in ("contacts", "bonded")}
+        for v, n in counts.items():
+            print(f"{v:9s} {n:8.1f} instructions per particle per step (whole step)")
+        print(f"ratio bonded/contacts = {counts['bonded'] / counts['contacts']:.2f}")
+        return
     with tempfile.TemporaryDirectory() as workdir:
         counts = {s: instructions(s, args, workdir) for s in ("harmonic", "mortar")}
     for style, n in counts.items():

@@ -298,7 +298,7 @@ def plot(path, results, fracs, nxs, at):
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.6))
     keys = [("E_dt_error", "elastic modulus: dt error"), ("peak_dt_error", "peak strength: dt error"),
             ("energy_error", "energy residual (undamped elastic stage)")]
-    floor = 1e-7
+    floor = 1e-10
     for ax, (key, title) in zip(axes, keys):
         for nx in nxs:
             pts = [at[(nx, f)] for f in fracs if (nx, f) in at]
