@@ -13,16 +13,14 @@ rotational kinetic energy + ebond.
   steps at 0.5 f_m[5] the deviation in the last quarter is no larger than in
   the first (within 20%).
 * bounded, the scene's own amplitude: the same criterion (within 50%).
-  This fails: the energy drifts upwards without bound (max deviation 5% in
-  the first quarter, 36% in the last; 211% after 1e5 steps), at a rate
-  ~dt^2 * amplitude^2 (docs/verification.md, section 4). The drift is in the
-  time discretisation of the tangential spring: us advances by
-  vt(x(n+1), v(n+1/2)) dt, the half-step velocity projected on the bond
-  direction and lever arms at the end of the drift instead of its middle.
+  With us advanced by vt(x(n+1), v(n+1/2)) dt (bond direction and lever arms
+  at the end of the drift) the energy drifted upwards without bound (5% in
+  the first quarter, 36% in the last; 211% after 1e5 steps). The law now takes
+  direction and lever arms at mid-drift, (x(n) + x(n+1))/2, and stays bounded.
 * the LAMMPS run follows, to round-off, an independent numpy integration of
-  the law as documented (verify_lib.reference_energy), so the drift is the
-  documented scheme's, not a coding slip; the same numpy integration with the
-  direction and lever arms at (x(n) + x(n+1))/2 stays bounded (3.2% flat).
+  the law as documented with the exact mid-drift geometry
+  (verify_lib.reference_energy(midpoint=True)); the law's second-order
+  expansion of r_mid differs from it at O(eps^3).
 """
 import math
 
@@ -109,17 +107,26 @@ def test_energy_bounded_finite_amplitude(wd):
     assert dev[-1] < 1.5 * dev[0], f"energy error grows: {dev}"
 
 
-def test_lammps_follows_the_documented_scheme(wd):
-    """Energy series of LAMMPS and of the numpy reference of the documented
-    law and ordering agree to round-off over 2000 steps at 0.5 f_m[5]."""
+def test_lammps_follows_the_midpoint_reference(wd):
+    """Energy series of LAMMPS against the numpy reference of the law with the
+    us increment by the midpoint rule (direction and lever arms at
+    (x(n) + x(n+1))/2, the bounded scheme) over 2000 steps at 0.5 f_m[5].
+    Before the kernel used it, LAMMPS matched instead the end-of-drift
+    reference (the scheme then documented) to 1e-10 and this one only to 1e-3."""
     files, _ = patch_files()
     dtc = critical_dt(wd, files)
     run = mt.run_lammps(DECK.format(dt=0.5 * dtc, every=20, n=2000), wd, files=files)
     pos = mt.hex_lattice(6, 5, 1.0)
-    ref = vl.reference_energy(pos, mt.neighbour_bonds(pos, 1.01),
-                              mt.random_velocities(len(pos), 0.05, 0.2, seed=3), R, 1.0, 100.0, 40.0,
-                              0.5 * dtc, 2000, every=20)
+    args = (pos, mt.neighbour_bonds(pos, 1.01), mt.random_velocities(len(pos), 0.05, 0.2, seed=3), R,
+            1.0, 100.0, 40.0, 0.5 * dtc, 2000)
     E = run.col("v_etot")
-    assert len(E) == len(ref)
-    err = float(np.max(np.abs(E - ref)) / E[0])
-    assert err < 1e-9, f"LAMMPS and the reference integrator differ by {err:.3g} (relative)"
+    err = {}
+    for midpoint in (True, False):
+        ref = vl.reference_energy(*args, every=20, midpoint=midpoint)
+        assert len(E) == len(ref)
+        err[midpoint] = float(np.max(np.abs(E - ref)) / E[0])
+    print(f"LAMMPS vs reference, relative energy difference: midpoint {err[True]:.3g}, "
+          f"end of drift {err[False]:.3g}")
+    # 1e-7: the kernel expands r_mid to second order in the step's strain (6e-9 here)
+    assert err[True] < 1e-7, (f"LAMMPS differs from the midpoint-rule reference by {err[True]:.3g} "
+                              f"(from the end-of-drift reference by {err[False]:.3g})")
