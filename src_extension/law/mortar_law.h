@@ -111,9 +111,10 @@ inline double max_omega_squared(const Springs &k, double mi, double mj, double I
 inline double contact_fraction(double ri, double rj) { return ri / (ri + rj); }
 
 // One step of the law, with the contact fraction given (engines cache it
-// per bond). `state.us` is advanced by the relative tangential velocity
-// times dt (velocities at the half step in velocity Verlet give the exact
-// translational increment). On failure the bond carries no force this
+// per bond). `state.us` is advanced by the relative tangential velocity at
+// the contact point times dt, with the bond direction and lever arms of the
+// middle of the step (velocities at the half step in velocity Verlet give
+// the exact translational increment). On failure the bond carries no force this
 // step; the forces at failure are reported in fn, fs and the elastic parts.
 template <bool DAMPED = true>
 inline Result evaluate_at(const Kinematics &q, double fraction, State &state, const Springs &k,
@@ -126,8 +127,21 @@ inline Result evaluate_at(const Kinematics &q, double fraction, State &state, co
   const double li = r * fraction;
   const double lj = r - li;
 
-  const double vt = q.dvx * tx + q.dvy * ty - (q.wi * li + q.wj * lj);
-  state.us += vt * dt;
+  // Tangential increment by the midpoint rule: direction and lever arms at
+  // the middle of the step, d_mid = d - dv dt/2 (velocity Verlet's drift is
+  // exact for translation). Taking them at the end of the step instead makes
+  // the energy drift without bound at finite amplitude (docs/verification.md).
+  // d x dv is unchanged by the shift, and r_mid = r sqrt(1 + eps) is expanded
+  // to second order in eps (the step's strain increment, tiny), so no second
+  // square root is needed; the neglected terms are O(eps^3).
+  const double cross = q.dvy * q.dx - q.dvx * q.dy;    // (dv . t) r
+  const double spin = q.wi * fraction + q.wj * (1.0 - fraction);
+  const double eps = (0.25 * dt * (q.dvx * q.dvx + q.dvy * q.dvy) - (q.dx * q.dvx + q.dy * q.dvy)) *
+                     dt * inv_r * inv_r;
+  const double grow = 1.0 + eps * (0.5 - 0.125 * eps);      // r_mid / r
+  const double shrink = 1.0 - eps * (0.5 - 0.375 * eps);    // r / r_mid
+  const double vt_mid = cross * inv_r * shrink - spin * r * grow;
+  state.us += vt_mid * dt;
 
   const double stretch = r - state.r0;
   out.fn_elastic = k.kn * stretch;
@@ -136,6 +150,7 @@ inline Result evaluate_at(const Kinematics &q, double fraction, State &state, co
   out.fs = out.fs_elastic;
   if (DAMPED) {
     const double vn = q.dvx * nx + q.dvy * ny;
+    const double vt = cross * inv_r - spin * r;    // at the current geometry
     out.fn += k.cn * vn;
     out.fs -= k.cs * vt;
   }

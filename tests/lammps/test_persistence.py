@@ -308,5 +308,7 @@ run             1
     for k in (1, 2, 3):
         assert run.thermo[k]["v_fy2"][0] == 0.0, (k, run.thermo[k]["v_fy2"][0])
     # one real step (no force at step 0, so vt = 0.02 over the step):
-    # us = 0.02 dt, force on atom 2 along y = -ks us
-    assert mt.rel(run.thermo[3]["v_fy2"][-1], -50 * 0.02 * 0.01) < 1e-9, run.thermo[3]["v_fy2"]
+    # us = 0.02 dt, force on atom 2 along y = -ks us; the law takes the bond
+    # direction at mid-step, which turns the force by O(v dt / r) and changes
+    # its y component at O((v dt / r)^2) ~ 1e-8
+    assert mt.rel(run.thermo[3]["v_fy2"][-1], -50 * 0.02 * 0.01) < 1e-7, run.thermo[3]["v_fy2"]

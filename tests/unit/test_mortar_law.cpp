@@ -329,6 +329,15 @@ double run_amplitude(Sim s, double dt, int steps) {
 // ===========================================================================
 // Elastic forces: hand values, arbitrary orientations.
 
+// Exact midpoint-rule tangential increment the law approximates: direction
+// and lever arms at d_mid = d - dv dt/2 (the middle of a velocity-Verlet drift).
+static double midpoint_increment(const Kinematics &q, double dt) {
+  const double mx = q.dx - 0.5 * dt * q.dvx, my = q.dy - 0.5 * dt * q.dvy;
+  const double rm = std::hypot(mx, my), tx = -my / rm, ty = mx / rm;
+  const double li = rm * q.ri / (q.ri + q.rj), lj = rm - li;
+  return (q.dvx * tx + q.dvy * ty - (q.wi * li + q.wj * lj)) * dt;
+}
+
 TEST(Elastic, NormalForceHandValues) {
   const double kn = 250.0, ks = 90.0, r0 = 1.7, ri = 1.0, rj = 0.7;
   for (double theta : {0.0, 0.4, 1.3, 2.2, -2.9, 4.0}) {
@@ -387,8 +396,11 @@ TEST(Elastic, TangentialIncrementFromSlidingAndRolling) {
   State st;
   st.r0 = r;
   const Result f = mortar::evaluate<false>(q, st, springs(0.0, ks), Strength(), dt);
-  const double us = (v - (wi * li + wj * lj)) * dt;
+  // At the end of the step the increment would be (v - (wi li + wj lj)) dt; the law
+  // takes direction and lever arms at mid-step, which the normal velocity moves.
+  const double us = midpoint_increment(q, dt);
   EXPECT_NEAR(st.us, us, 1e-15);
+  EXPECT_NEAR(us, (v - (wi * li + wj * lj)) * dt, 1e-7);   // differs at O(dt^2)
   EXPECT_NEAR(f.fs, -ks * us, 1e-13);
   // Positive us (j displaced along +t at the contact): restoring force on j along -t.
   State st2;
@@ -484,8 +496,8 @@ TEST(Conventions, ForceOnIAndTorquesGeneralState) {
   const double r = std::hypot(q.dx, q.dy), nx = q.dx / r, ny = q.dy / r, tx = -ny, ty = nx;
   const double li = r * ri / (ri + rj), lj = r - li;
   const double vn = q.dvx * nx + q.dvy * ny;
-  const double vt = q.dvx * tx + q.dvy * ty - (q.wi * li + q.wj * lj);
-  const double us = 0.01 + vt * dt;
+  const double vt = q.dvx * tx + q.dvy * ty - (q.wi * li + q.wj * lj);   // dashpot: now
+  const double us = 0.01 + midpoint_increment(q, dt);                     // spring: mid-step
   const double fn = 300.0 * (r - r0) + 4.0 * vn;
   const double fs = -120.0 * us - 3.0 * vt;
   const Result f = mortar::evaluate(q, st, k, Strength(), dt);
@@ -526,9 +538,15 @@ TEST(Conventions, RigidRotationGivesNoTangentialIncrement) {
       Kinematics q = pair(0.4, 0.2, 0.4 + dx, 0.2 + dy, 0.1, 0.3, 0.1 - W * dy, 0.3 + W * dx, W, W, ri, rj);
       State st;
       st.r0 = r;
-      const Result f = mortar::evaluate(q, st, springs(100.0, 100.0, 3.0, 3.0), Strength(), 0.01);
-      EXPECT_NEAR(st.us, 0.0, 1e-15);
-      EXPECT_NEAR(f.fs, 0.0, 1e-13);   // no dashpot force either
+      const double dt = 0.01;
+      const Result f = mortar::evaluate(q, st, springs(100.0, 100.0, 3.0, 3.0), Strength(), dt);
+      // A drift along the instantaneous rigid velocities moves the pair apart at
+      // O(dt^2), so the midpoint increment is -W^3 r^2 dt^3 / (4 r_mid): third order.
+      // (the two terms of the increment, ~W r dt each, cancel: the O(eps^3) of the
+      // expansion shows at 1e-11 of them)
+      EXPECT_NEAR(st.us, midpoint_increment(q, dt), 1e-11 * std::fabs(W) * r * dt);
+      EXPECT_NEAR(st.us, -W * W * W * r * dt * dt * dt / 4.0, 1e-3 * std::fabs(W * W * W) * r * 1e-6);
+      EXPECT_NEAR(f.fs, -100.0 * st.us, 1e-13);   // no dashpot force: vt = 0 now
       EXPECT_NEAR(f.fn, 0.0, 1e-12);
     }
   }
@@ -536,8 +554,8 @@ TEST(Conventions, RigidRotationGivesNoTangentialIncrement) {
 
 TEST(Conventions, FiniteRigidRotationErrorIsSecondOrder) {
   // A pair driven through one full rigid revolution in N steps, velocities taken as
-  // (x(n+1) - x(n))/dt as in velocity Verlet: the residual us is the chord error
-  // r (dphi - sin dphi) per step, O(dphi^2) after one revolution.
+  // (x(n+1) - x(n))/dt as in velocity Verlet: the residual us is the midpoint
+  // rule's chord error, O(dphi^3) per step, O(dphi^2) after one revolution.
   auto residual = [](int N) {
     const double r = 2.0, ri = 1.0, rj = 1.0, dphi = 2.0 * kPi / N, dt = 1.0 / N, W = dphi / dt;
     State st;
@@ -554,10 +572,11 @@ TEST(Conventions, FiniteRigidRotationErrorIsSecondOrder) {
     return std::fabs(st.us);
   };
   auto expected = [](int N) {
+    // midpoint rule: per step r (2 sin(dphi/2) - dphi cos(dphi/2)) ~ r dphi^3 / 12
     const double dphi = 2.0 * kPi / N;
-    return N * 2.0 * (dphi - std::sin(dphi));   // ~ r (2 pi)^3 / (6 N^2)
+    return N * 2.0 * (2.0 * std::sin(0.5 * dphi) - dphi * std::cos(0.5 * dphi));
   };
-  for (int N : {100, 200, 400}) EXPECT_NEAR(residual(N) / expected(N), 1.0, 1e-6) << "N " << N;
+  for (int N : {100, 200, 400}) EXPECT_NEAR(residual(N) / expected(N), 1.0, 1e-5) << "N " << N;
   EXPECT_NEAR(residual(200) / residual(400), 4.0, 0.01);
 }
 
