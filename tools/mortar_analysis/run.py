@@ -121,7 +121,10 @@ class Run:
         keys = pair_keys(top.bonds[:, 0], top.bonds[:, 1])
         kb = pair_keys(table["id1"], table["id2"])
         if len(kb):
-            pos = np.clip(np.searchsorted(keys, kb), 0, max(len(keys) - 1, 0))
+            order = np.argsort(kb)                  # sorted queries: faster searchsorted
+            pos = np.empty(len(kb), np.int64)
+            pos[order] = np.searchsorted(keys, kb[order])
+            pos = np.clip(pos, 0, max(len(keys) - 1, 0))
             found = keys[pos] == kb if len(keys) else np.zeros(len(kb), bool)
             if not np.all(found):
                 r = int(np.argmax(~found))
@@ -133,11 +136,15 @@ class Run:
         i2 = top.index(table["id2"], "bond dump: ", info.path, info.line)
         return np.column_stack([i1, i2])
 
-    def bonds_at(self, step: int, need_forces: bool = False) -> BondState:
+    def bonds_at(self, step: int, need_forces: bool = False, prefer: str = "dump") -> BondState:
         """Intact bonds at `step`: the bond dump's frame at that step when there
-        is one, otherwise the topology's bonds minus the breaks up to it."""
+        is one, otherwise the topology's bonds minus the breaks up to it.
+        prefer="breaks": topology minus breaks whenever breaks are given and
+        forces are not needed (much cheaper than converting a bond-dump
+        frame; the two agree, which `summary` checks)."""
         bd = self.bond_dump
-        if bd is not None and bd.has(step):
+        use_breaks = prefer == "breaks" and self.has_breaks and not need_forces
+        if bd is not None and bd.has(step) and not use_breaks:
             info = bd.index.at(step)
             t = bond_table(info)
             idx = self._check_bond_table(info, t)
@@ -176,7 +183,7 @@ class Run:
 
     def fragments(self, snap: Snapshot, gap_tol: float | None = None,
                   state: BondState | None = None) -> Fragments:
-        state = state if state is not None else self.bonds_at(snap.step)
+        state = state if state is not None else self.bonds_at(snap.step, prefer="breaks")
         return find_fragments(snap.step, snap.ids, snap.pos, snap.mass, snap.radius, state.idx,
                               snap.vel, gap_tol, self.body_mask())
 

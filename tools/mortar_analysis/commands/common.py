@@ -40,6 +40,9 @@ def input_parser() -> argparse.ArgumentParser:
                    help="coordinate columns to use (auto: the first of x, xu, xs, xsu)")
     g.add_argument("--density", type=float, default=1.0,
                    help="without a data file: mass = density x disc area (default 1)")
+    g.add_argument("--no-mdanalysis", action="store_true",
+                   help="read the data file with the package's own parser only (same result; "
+                   "skips MDAnalysis, ~15 s for 100,000 atoms and 300,000 bonds)")
     g.add_argument("--include-unbonded", action="store_true",
                    help="count discs that never had a bond (platens, loose grains) as "
                    "fragments too")
@@ -56,7 +59,8 @@ def run_from_args(args: argparse.Namespace) -> Run:
     return Run(RunFiles(data=args.data, dumps=args.dump, bonds=args.bonds, breaks=args.breaks,
                         log=args.log, atom_style=args.atom_style, engine=args.engine,
                         coords=args.coords, density=args.density, progress=args.progress,
-                        warn=not args.quiet, include_unbonded=args.include_unbonded))
+                        warn=not args.quiet, include_unbonded=args.include_unbonded,
+                        mdanalysis_data=not args.no_mdanalysis))
 
 
 def bond_segments(pos: np.ndarray, idx: np.ndarray, box: Box | None
@@ -90,8 +94,10 @@ class StageData:
     broken: BreakSet
 
 
-def stage_data(run: Run, snap: Snapshot, need_forces: bool = False) -> StageData:
-    return StageData(snap, run.bonds_at(snap.step, need_forces), run.breaks.upto(snap.step))
+def stage_data(run: Run, snap: Snapshot, need_forces: bool = False,
+               prefer: str = "dump") -> StageData:
+    return StageData(snap, run.bonds_at(snap.step, need_forces, prefer),
+                     run.breaks.upto(snap.step))
 
 
 COLOR_MODES = ("fragment", "type", "displacement", "speed")

@@ -28,16 +28,54 @@ from . import common
 KINDS = ("particles", "springs", "forces", "cracks")
 
 
+RASTER_ATOMS = 20000
+
+
+def draw_kind(ax, kind: str, run: Run, sd: common.StageData, color: str, fmax: float | None):
+    """Draw one panel; returns (norm, cmap, label) of its colour bar or None."""
+    if kind == "particles":
+        return common.draw_particles(ax, run, sd, color)
+    if kind == "springs":
+        common.draw_springs(ax, sd)
+    elif kind == "forces":
+        norm = common.draw_forces(ax, sd, fmax)
+        return (norm, "RdBu_r", "normal force (+ tension)")
+    elif kind == "cracks":
+        common.draw_cracks(ax, run, sd)
+    return None
+
+
+def render_panel(kind: str, run: Run, sd: common.StageData, color: str, fmax: float | None,
+                 extent: Sequence[float], width: float, height: float, dpi: float):
+    """One panel rendered alone to an RGBA array (its figure freed at once):
+    the final figure then holds pixels, not 10^5 discs and springs per panel."""
+    x0, x1, y0, y1 = extent
+    scale = min(width / (x1 - x0), height / (y1 - y0))
+    fig = draw.new_figure((x1 - x0) * scale, (y1 - y0) * scale, dpi)
+    ax = fig.add_axes([0, 0, 1, 1])
+    draw.setup_space(ax, extent)
+    ax.set_axis_off()
+    bar = draw_kind(ax, kind, run, sd, color, fmax)
+    fig.canvas.draw()
+    img = np.asarray(fig.canvas.buffer_rgba()).copy()
+    fig.clear()
+    return img, bar
+
+
 def make_figures(run: Run, stages: str | Sequence[str], kinds: Sequence[str], out: str | Path,
                  color: str = "fragment", panel: float = 2.6, dpi: float = 150.0,
                  fmax: float | None = None, separate: bool = False,
-                 progress: bool | None = None) -> list[Path]:
-    """Draw the stage figure(s); returns the files written."""
+                 progress: bool | None = None, raster: bool | None = None) -> list[Path]:
+    """Draw the stage figure(s); returns the files written. raster: render
+    each panel to pixels first (default: when there are more than
+    RASTER_ATOMS discs; keeps memory low for large systems)."""
     for k in kinds:
         if k not in KINDS:
             raise AnalysisError(f"unknown picture kind {k!r} (choose from {', '.join(KINDS)})")
     frames = run.atom_index.select(stages)
     need_forces = "forces" in kinds
+    if raster is None:
+        raster = run.topology.natoms > RASTER_ATOMS
     data = [common.stage_data(run, snap, need_forces)
             for snap in run.trajectory.iterate(frames, progress, "stages")]
     rmax = max(float(np.max(sd.snap.radius)) for sd in data)
@@ -69,16 +107,15 @@ def make_figures(run: Run, stages: str | Sequence[str], kinds: Sequence[str], ou
                 info = {"particles": "particles", "springs": f"{len(sd.bonds)} springs",
                         "forces": "normal forces", "cracks": f"{len(sd.broken)} broken"}[kind]
                 title = f"step {sd.snap.step}\n{info}"
-                draw.setup_space(ax, extent, title)
-                if kind == "particles":
-                    bar = common.draw_particles(ax, run, sd, color)
-                elif kind == "springs":
-                    common.draw_springs(ax, sd)
-                elif kind == "forces":
-                    norm = common.draw_forces(ax, sd, fmax)
-                    bar = (norm, "RdBu_r", "normal force (+ tension)")
-                elif kind == "cracks":
-                    common.draw_cracks(ax, run, sd)
+                if raster:
+                    img, b = render_panel(kind, run, sd, color, fmax, extent,
+                                          cell_w * 0.97, cell_h, dpi)
+                    ax.imshow(img, extent=extent, interpolation="antialiased")
+                    draw.setup_space(ax, extent, title)
+                else:
+                    draw.setup_space(ax, extent, title)
+                    b = draw_kind(ax, kind, run, sd, color, fmax)
+                bar = b if b is not None else bar
             if bar is not None:
                 from matplotlib import colormaps
                 from matplotlib.cm import ScalarMappable
@@ -114,6 +151,12 @@ def add_parser(sub, parents) -> None:
                    "largest |fn| of the stages shown)")
     p.add_argument("--panel", type=float, default=2.6, help="panel width, inches")
     p.add_argument("--dpi", type=float, default=150.0)
+    rg = p.add_mutually_exclusive_group()
+    rg.add_argument("--raster", dest="raster", action="store_true", default=None,
+                    help="render each panel to pixels before composing the figure (default "
+                    f"above {RASTER_ATOMS} discs: bounded memory)")
+    rg.add_argument("--vector", dest="raster", action="store_false",
+                    help="keep every disc and spring as a vector object (PDF/SVG output)")
     p.add_argument("--separate", action="store_true", help="one file per stage and kind "
                    "(OUT_kind_step.png)")
     p.add_argument("-o", "--out", default="figures.png")
@@ -124,7 +167,7 @@ def main(args: argparse.Namespace) -> int:
     run = common.run_from_args(args)
     kinds = [k.strip() for k in args.kinds.split(",") if k.strip()]
     paths = make_figures(run, args.stages, kinds, args.out, args.color, args.panel, args.dpi,
-                         args.fmax, args.separate, args.progress)
+                         args.fmax, args.separate, args.progress, args.raster)
     for p in paths:
         print(p)
     return 0

@@ -132,7 +132,7 @@ def make_movie(run: Run, out: str | Path, stages: str = "all", every: int = 1,
         for snap in run.trajectory.iterate(frames, progress, "movie"):
             fig.clear()
             ax = fig.add_axes([0.01, 0.01, 0.98, (h_in - 0.4) / h_in])
-            sd = common.stage_data(run, snap, kind == "forces")
+            sd = common.stage_data(run, snap, kind == "forces", prefer="breaks")
             title = f"step {snap.step}"
             if xlabel is not None:
                 title += f"   {xlabel[2]} = {np.interp(snap.step, xlabel[0], xlabel[1]):.4g}"

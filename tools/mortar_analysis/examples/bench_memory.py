@@ -103,11 +103,19 @@ def measure(cmd: list[str], cwd: Path) -> dict:
     t0 = time.time()
     proc = subprocess.run(full, cwd=cwd, capture_output=True, text=True, env=env)
     wall = time.time() - t0
-    m = re.search(r"Maximum resident set size \(kbytes\): (\d+)", proc.stderr)
     if proc.returncode != 0:
         print(proc.stdout[-2000:], proc.stderr[-3000:], file=sys.stderr)
     return dict(command=" ".join(cmd), rc=proc.returncode, seconds=round(wall, 1),
-                max_rss_mb=round(int(m.group(1)) / 1024.0, 1) if m else None)
+                **_time_v(proc.stderr))
+
+
+def _time_v(text: str) -> dict:
+    """Peak RSS and CPU seconds from /usr/bin/time -v."""
+    m = re.search(r"Maximum resident set size \(kbytes\): (\d+)", text)
+    u = re.search(r"User time \(seconds\): ([\d.]+)", text)
+    s = re.search(r"System time \(seconds\): ([\d.]+)", text)
+    return dict(max_rss_mb=round(int(m.group(1)) / 1024.0, 1) if m else None,
+                cpu_seconds=round(float(u.group(1)) + float(s.group(1)), 1) if u and s else None)
 
 
 def main() -> int:
@@ -143,8 +151,11 @@ def main() -> int:
                                          "f10.csv", "-o", "f10.png", "--panels", "2"]),
         ("fragments, all frames", ["fragments", *inp, "--stages", "all", "--csv", "f.csv",
                                    "-o", "f.png", "--panels", "2"]),
+        ("fragments, all frames, --no-mdanalysis", ["fragments", *inp, "--stages", "all",
+                                                    "--csv", "f.csv", "-o", "f.png",
+                                                    "--panels", "2", "--no-mdanalysis"]),
         ("cracks (bond directions from the frames)", ["cracks", *inp, "-o", "cracks.png"]),
-        ("figures, 3 stages x 4 kinds", ["figures", *inp, "--stages", f"first,#{gen['frames'] // 2},last",
+        ("figures, 3 stages x 4 kinds (raster panels)", ["figures", *inp, "--stages", f"first,#{gen['frames'] // 2},last",
                                          "--kinds", "particles,springs,forces,cracks", "-o",
                                          "fig.png", "--dpi", "100"]),
         ("movie, 10 frames", ["movie", *inp, "--stages", "every:20", "--dpi", "80", "-o",
@@ -165,15 +176,14 @@ def main() -> int:
                     "c.build_parser(); import MDAnalysis, matplotlib.figure" % str(TOOLS)]
             t0 = time.time()
             proc = subprocess.run(full, capture_output=True, text=True)
-            m = re.search(r"Maximum resident set size \(kbytes\): (\d+)", proc.stderr)
             r = dict(command="(imports)", rc=proc.returncode, seconds=round(time.time() - t0, 1),
-                     max_rss_mb=round(int(m.group(1)) / 1024.0, 1))
+                     **_time_v(proc.stderr))
         else:
             r = measure(cmd, d)
         r["label"] = label
         results.append(r)
-        print(f"  {label:45s} rc={r['rc']}  {r['seconds']:7.1f} s  {r['max_rss_mb']:8.1f} MB",
-              flush=True)
+        print(f"  {label:48s} rc={r['rc']}  wall {r['seconds']:7.1f} s  cpu "
+              f"{r['cpu_seconds']:7.1f} s  peak RSS {r['max_rss_mb']:8.1f} MB", flush=True)
     out = dict(generated=gen, results=results, python=sys.version.split()[0],
                cpus=os.cpu_count())
     if args.json:
