@@ -237,6 +237,7 @@ def main():
             best = fastest(runs, "loop")
             out["scaling"] = {"np1": best[1], "np2": best[2],
                               "efficiency": best[1]["loop"] / (2.0 * best[2]["loop"]),
+                              "efficiency_cpu": best[1]["ns_particle_step"] / best[2]["ns_particle_step"],
                               "all_loops": {str(n): [r["loop"] for m, r in runs if m == n] for n in (1, 2)}}
     finally:
         if not args.keep:
@@ -244,9 +245,11 @@ def main():
     out["machine"]["load_at_end"] = os.getloadavg()
     out["machine"]["runtime_s"] = time.time() - t_start
 
+    os.makedirs(os.path.dirname(args.json), exist_ok=True)
+    json.dump(out, open(args.json, "w"), indent=1)
     md = []
     if out["bonds"]:
-        md.append("| bonds | discs | steps | harmonic ns/bond/step | mortar ns/bond/step | ratio | "
+        md.append("| bonds | discs | steps | harmonic ns/bond/step (CPU) | mortar ns/bond/step (CPU) | ratio | "
                   "harmonic mem (MB) | mortar mem (MB) | mortar max RSS (MB) |")
         md.append("|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
         for size, d in out["bonds"].items():
@@ -259,16 +262,17 @@ def main():
             md.append("")
             for style in ("harmonic", "mortar"):
                 xs = [d[style]["bonds"] for d in out["bonds"].values()]
+                out.setdefault("memory_fit", {})
                 for key, label in (("mem_max_mb", "LAMMPS allocation"), ("maxrss_mb", "max RSS")):
                     ys = [d[style][key] for d in out["bonds"].values()]
                     a, b, dev = linear_fit(xs, ys)
-                    out["bonds"].setdefault("fit", {})[f"{style}_{key}"] = {
+                    out["memory_fit"][f"{style}_{key}"] = {
                         "intercept_mb": a, "bytes_per_bond": b * 1048576, "max_rel_dev": dev}
                     md.append(f"- {style}, {label}: {a:.1f} MB + {b * 1048576:.0f} bytes x bonds "
                               f"(worst deviation from the line {100 * dev:.1f} %)")
     if out["step"]:
         md.append("")
-        md.append("| bonds | discs | steps | contacts-only ns/particle/step | bonded ns/particle/step | ratio | "
+        md.append("| bonds | discs | steps | contacts-only ns/particle/step (CPU) | bonded ns/particle/step (CPU) | ratio | "
                   "bonded: Bond / Pair / Modify / Comm / Neigh share |")
         md.append("|---:|---:|---:|---:|---:|---:|---|")
         for size, d in out["step"].items():
@@ -290,7 +294,9 @@ def main():
                       f"{r['ns_particle_step']:.1f} | {r['Bond']:.3f} | {r['Pair']:.3f} | {r['Comm']:.3f} | "
                       f"{r['mem_max_mb']:.1f} |")
         md.append("")
-        md.append(f"2-rank efficiency T1 / (2 T2) = {s['efficiency']:.2f} (loop times of all runs: "
+        md.append(f"2-rank efficiency T1 / (2 T2) = {s['efficiency']:.2f} of the wall loop times; "
+                  f"{s['efficiency_cpu']:.2f} of the core CPU times (MPI busy-waits count as CPU time); "
+                  f"CPU use {s['np1']['cpu_use']}% (1 rank), {s['np2']['cpu_use']}% (2 ranks). (loop times of all runs: "
                   f"1 rank {', '.join(f'{x:.2f}' for x in s['all_loops']['1'])} s; "
                   f"2 ranks {', '.join(f'{x:.2f}' for x in s['all_loops']['2'])} s)")
     md.append("")
