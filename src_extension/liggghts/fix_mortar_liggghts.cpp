@@ -812,7 +812,6 @@ double FixMortar::critical_timestep()
   comm->forward_comm_fix(this);
   commflag = COMM_FORCE;
 
-  double **x = atom->x;
   double *radius = atom->radius, *rmass = atom->rmass;
   const double inertia = 0.4;    // sphere value: smaller than a disc's, so the bound stays safe
   double omega2 = 0.0;
@@ -822,7 +821,6 @@ double FixMortar::critical_timestep()
       int j = atom->map(static_cast<int>(b[PARTNER]));
       if (j < 0) continue;
       j = domain->closest_image(i, j);
-      (void) x;
       const double r0 = b[R0];
       if (!(r0 > 0.0)) continue;
       const mortar::Springs k = springs_of(static_cast<int>(b[TYPE]), rmass[i], rmass[j], r0);
