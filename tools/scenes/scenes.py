@@ -95,17 +95,15 @@ DEFAULTS = {
     "frame": dict(L=0.50, wc=0.08, hc=0.50, hb=0.08, hbase=0.06, ext=0.06,
                   psd="fuller:6e-3,12e-3", psd_small="fuller:12e-3,24e-3"),
     "wall": dict(W=1.0, H=0.8, lb=0.25, hbk=0.10, hbase=0.10, ext=0.10, hbeam=0.10,
-                 psd="fuller:15e-3,30e-3", psd_small="fuller:25e-3,50e-3",
-                 lb_small=0.5, hbk_small=0.2),
+                 psd="fuller:15e-3,30e-3", psd_small="fuller:20e-3,40e-3"),
     "wall_frame": dict(W=1.0, H=0.8, lb=0.25, hbk=0.10, hbase=0.10, ext=0.10, wc=0.12,
-                       hb=0.12, psd="fuller:15e-3,30e-3", psd_small="fuller:25e-3,50e-3",
-                       lb_small=0.5, hbk_small=0.2),
+                       hb=0.12, psd="fuller:15e-3,30e-3", psd_small="fuller:20e-3,40e-3"),
     "rc_wall": dict(W=1.0, H=0.8, hbase=0.10, ext=0.10, hbeam=0.10, db=0.02, xb=0.5,
                     anchor=0.07, top=1.0, psd="fuller:15e-3,30e-3",
-                    psd_small="fuller:25e-3,50e-3", db_small=0.035),
+                    psd_small="fuller:20e-3,40e-3", db_small=0.025),
     "rc_wall_short": dict(W=1.0, H=0.8, hbase=0.10, ext=0.10, hbeam=0.10, db=0.02, xb=0.5,
                           anchor=0.07, top=0.5, psd="fuller:15e-3,30e-3",
-                          psd_small="fuller:25e-3,50e-3", db_small=0.035),
+                          psd_small="fuller:20e-3,40e-3", db_small=0.025),
 }
 
 # the deck each scene belongs to
