@@ -11,6 +11,7 @@
 #include "force.h"
 #include "memory.h"
 #include "modify.h"
+#include "output.h"
 #include "update.h"
 #include "utils.h"
 
@@ -159,11 +160,19 @@ void FixMortar::min_setup(int vflag)
   setup(vflag);
 }
 
+/* Breaks are reduced over the ranks only when someone looks: at output
+   steps (thermo bonds, dumps, restarts), local-array refreshes, the end of
+   the run, and whenever the global vector is read (fix halt, variables);
+   each rank keeps its records until then, so nothing is lost and there is
+   no global synchronisation on the other steps. */
+
 void FixMortar::end_of_step()
 {
-  if (check_every > 0 && update->ntimestep % check_every == 0) check_finite();
-  process_breaks();
-  if (breaks_every > 0 && update->ntimestep % breaks_every == 0) refresh_local_array();
+  const bigint step = update->ntimestep;
+  if (check_every > 0 && step % check_every == 0) check_finite();
+  const bool refresh = breaks_every > 0 && step % breaks_every == 0;
+  if (refresh || step == output->next || step == update->laststep) process_breaks();
+  if (refresh) refresh_local_array();
 }
 
 void FixMortar::min_post_force(int)
@@ -251,6 +260,7 @@ void FixMortar::remove_broken_bonds()
 void FixMortar::post_run()
 {
   sync_history();
+  process_breaks();
 }
 
 /* ---------------------------------------------------------------------- */
@@ -460,6 +470,7 @@ void FixMortar::check_timestep()
 
 double FixMortar::compute_vector(int n)
 {
+  process_breaks();    // collective, like every caller of compute_vector
   switch (n) {
     case 0: return static_cast<double>(count_intact());
     case 1: return static_cast<double>(broken_tension + broken_shear);
