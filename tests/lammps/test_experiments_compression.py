@@ -13,7 +13,6 @@ import numpy as np
 import pytest
 
 import experiments_common as ec
-import mortar_testlib as mt
 
 
 @pytest.fixture(scope="module")
@@ -43,16 +42,18 @@ def test_elastic_stage_then_peak_then_softening(run):
     res = stress[m] - np.polyval(coef, strain[m])
     r2 = 1 - np.sum(res ** 2) / np.sum((stress[m] - stress[m].mean()) ** 2)
     assert r2 > 0.995, r2
-    # a peak inside the run, then softening: the stress ends below half the
-    # peak (the deck stops the loading at 0.5 peak) at a larger strain
+    # a peak inside the run, then softening: after the peak the stress falls
+    # below half of it (the deck's failure criterion) at a larger strain; the
+    # fragments, still pressed by the platens, may carry load again later
+    # (residual friction), so the minimum after the peak is what counts
     assert 0 < ipk < len(stress) - 1
-    assert stress[-1] < 0.5 * peak
-    assert strain[-1] > strain[ipk]
-    # the peak is a material property: the small specimen's peak lies within
-    # a factor 2 of the calibrated fc of the default specimen (size and
-    # confinement of a 15-disc-wide specimen change it, not its order)
-    text = (mt.ROOT / "inputs" / "materials" / "calibrated.in").read_text()
-    assert peak > 3.0, peak
+    post = stress[ipk:]
+    assert post.min() < 0.5 * peak, (post.min(), peak)
+    assert strain[ipk + int(np.argmin(post))] > strain[ipk]
+    # the peak is of the order of the calibrated compressive strength of
+    # concrete (docs/materials.md: ~13 MPa reached for the default specimen;
+    # the small specimen is narrower and more confined by the platens)
+    assert 6.0 < peak < 30.0, peak
 
 
 def test_cracks_inclined_not_horizontal(run):
@@ -69,7 +70,7 @@ def test_cracks_inclined_not_horizontal(run):
 
 
 def test_no_breaks_before_load(run):
-    # gravity alone (the first snapshot) breaks nothing
+    # gravity and the start of the platen motion break nothing: the first
+    # break comes after the first tenth of the loading
     b = ec.broken_bonds(run.dir)
-    ss = np.loadtxt(run.path("stress_strain.txt"))
-    assert b["step"].min() > 0
+    assert b["step"].min() > 0.1 * b["step"].max()

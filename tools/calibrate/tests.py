@@ -17,6 +17,7 @@ import glob
 import re
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 import numpy as np
@@ -72,10 +73,18 @@ def run_test(mode, variables, small=False, np_=2, keep=None, timeout=3600):
     wd = Path(keep) if keep else Path(tempfile.mkdtemp(prefix=f"calib_{mode}_"))
     var = dict(packing="random", mode=mode, small=1 if small else 0,
                sdir=ROOT / "inputs" / "compression",
-               estage=1.0e-5 if mode == "tension" else 4.0e-5, emax=6e-3)
+               estage=1.0e-5 if mode == "tension" else 4.0e-5, emax=6e-3,
+               rate=0.2)   # quasi-static still: the deck's rate study, 0.05-0.2 /s
     var.update(variables)
-    run = mt.run_lammps(DECK.read_text(), wd, np_=np_, variables=var, timeout=timeout,
-                        name="in.compression")
+    for attempt in (1, 2):      # one retry: the shared build directory may be relinking
+        try:
+            run = mt.run_lammps(DECK.read_text(), wd, np_=np_, variables=var, timeout=timeout,
+                                name="in.compression")
+            break
+        except mt.LammpsError:
+            if attempt == 2:
+                raise
+            time.sleep(30)
     # the deck reads its data relative to sdir; W and H from the scene include
     inc = (ROOT / "inputs" / "compression" /
            (("specimen.small" if small else "specimen") + ".scene.in")).read_text()
