@@ -102,6 +102,36 @@ def test_truncated_header_and_interrupted_frame(tmp_path):
     assert err.line == LINES_PER_FRAME + 1
 
 
+@pytest.mark.parametrize("chunk", [5, 7, 13, 64, 1000])
+def test_index_pass_does_not_depend_on_chunk_size(tmp_path, monkeypatch, chunk):
+    """The index pass reads in fixed chunks; frames, truncation and ITEM
+    lines among rows are found wherever the chunk boundaries fall."""
+    import mortar_analysis.dumpfile as df
+    make_inputs(tmp_path)
+    dump = tmp_path / "a.dump"
+    ls = lines(dump)
+    ref = DumpIndex.scan(dump)
+    cases = {"interrupted": "".join(ls[: LINES_PER_FRAME + 9 + 3] + ls[2 * LINES_PER_FRAME:]),
+             "cut": "".join(ls[: 2 * LINES_PER_FRAME + 9 + 4]),
+             "no final newline": "".join(ls)[:-1]}
+    monkeypatch.setattr(df, "_CHUNK", chunk)
+    small = DumpIndex.scan(dump)
+    assert [(f.step, f.data_offset, f.data_size, f.data_line) for f in small.frames] == \
+        [(f.step, f.data_offset, f.data_size, f.data_line) for f in ref.frames]
+    lines_seen = {}
+    for name, text in cases.items():
+        p = tmp_path / f"{name}.dump"
+        p.write_text(text)
+        if name == "no final newline":
+            assert DumpIndex.scan(p).steps.tolist() == [0, 100, 200]
+            continue
+        with pytest.raises(AnalysisError) as exc:
+            DumpIndex.scan(p)
+        lines_seen[name] = exc.value.line
+    assert lines_seen == {"interrupted": LINES_PER_FRAME + 9 + 3 + 1,
+                          "cut": 2 * LINES_PER_FRAME + 9 + 4 + 1}
+
+
 def test_malformed_rows(tmp_path):
     make_inputs(tmp_path)
     dump = tmp_path / "a.dump"

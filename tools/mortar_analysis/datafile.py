@@ -302,11 +302,12 @@ def _mdanalysis_topology(path: Path, cols: list[str], ids: np.ndarray, types: np
                             "(atom style?)", path)
     if len(bonds) == 0:
         return m_ids, m_types, bonds, btypes
-    bix = np.asarray(u.bonds.indices, dtype=np.int64).reshape(-1, 2)
+    group = u.bonds                      # built on each access: once only
+    bix = np.asarray(group.indices, dtype=np.int64).reshape(-1, 2)
     m_bonds = np.sort(m_ids[bix], axis=1)
-    bt = getattr(u.bonds, "_bondtypes", None)
+    bt = getattr(group, "_bondtypes", None)
     if bt is None or len(bt) != len(bix):  # pragma: no cover - other MDAnalysis versions
-        bt = [b.type for b in u.bonds]
+        bt = [b.type for b in group]
     m_btypes = np.asarray(bt).astype(np.int64)
     if len(m_bonds) != len(bonds):
         raise AnalysisError(f"MDAnalysis reads {len(m_bonds)} distinct bonds, the Bonds section "

@@ -155,27 +155,32 @@ class _Scanner:
             chunk = f.read(_CHUNK)
             if not chunk:
                 break
-            nl = np.flatnonzero(np.frombuffer(chunk, dtype=np.uint8) == _NL)
-            if len(nl) >= remaining:
-                end = int(nl[remaining - 1]) + 1
-                piece = chunk[:end]
+            is_nl = np.frombuffer(chunk, dtype=np.uint8) == _NL    # faster than bytes.count
+            count = int(np.count_nonzero(is_nl))
+            if count >= remaining:     # the frame ends in this chunk: find where
+                end = int(np.flatnonzero(is_nl)[remaining - 1]) + 1
+                got = remaining
             else:
                 end = len(chunk)
-                piece = chunk
-            probe = tail + piece
-            hit = probe.find(b"\nITEM:")
-            if hit >= 0:
-                # complete rows before the ITEM line
-                row = seen_lines - tail.count(b"\n") + probe[:hit + 1].count(b"\n")
+                got = count
+            # an ITEM line among the rows: inside the chunk, or across its start
+            hit = chunk.find(b"\nITEM:", 0, end)
+            edge = (tail + chunk[:6]).find(b"\nITEM:")
+            if 0 <= edge < len(tail):
+                row = seen_lines - tail.count(b"\n") + (tail + chunk[:6])[:edge + 1].count(b"\n")
+            elif hit >= 0:
+                row = seen_lines + chunk.count(b"\n", 0, hit + 1)
+            else:
+                row = -1
+            if row >= 0:
                 raise self.fail(
                     f"truncated frame: the frame at step {step} (line {frame_line}) announces "
                     f"{n} rows (NUMBER OF {kind}) but has only {row} before an ITEM line",
                     self.lineno + row + 1)
             consumed += end
-            got = min(len(nl), remaining)
             seen_lines += got
             remaining -= got
-            tail = piece[-5:]
+            tail = chunk[max(0, end - 5):end]
         if remaining > 0:
             # the last row may lack its newline
             if remaining == 1 and consumed > 0:
