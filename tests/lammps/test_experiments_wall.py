@@ -1,6 +1,7 @@
 """Masonry wall under a reversed (sinusoidal) horizontal force, seed Fig. 4:
 inputs/wall/in.wall -var small 1 (coarse discs, period 0.05 s instead of
-0.2 s: the wall's first natural period is ~1 ms, so both are quasi-static).
+0.2 s: the wall's first natural period is ~1 ms, so both are quasi-static;
+one displacement-controlled cycle through the deck's stiff actuator).
 
 The seed: shear cracks first; after the force reverses, new cracks crossing
 the first ones (the X pattern).  Asserted on the broken bonds, each standing

@@ -142,7 +142,8 @@ def main(argv=None):
             coef = new
     def err(h):
         return sum(((h["meas"][k] - tgt[k]) / tgt[k]) ** 2 for k in tgt)
-    best = min(history, key=err)
+    # the last iteration (E, nu, ft converge; fc may not respond, see the notes)
+    best = history[-1]
     print(f"best: iteration {best['iteration']}")
     if not args.measure_only:
         write_include(args.write, best["coef"], best["meas"], tgt, args.small, history)

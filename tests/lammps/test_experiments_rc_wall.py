@@ -1,0 +1,89 @@
+"""Reinforced concrete walls under a reversed horizontal load, seed Figs. 6
+and 7: inputs/rc_wall and inputs/rc_wall_short, small versions (coarse
+discs, period 0.05 s, displacement-controlled cycle).
+
+rc_wall (bar over the full height, seed Fig. 6: the crack is not continuous,
+it jumps the bar):
+  * the bar region stays nearly intact: no steel bond breaks and at most a
+    quarter of the steel-concrete interface bonds (the bar is ~10x stronger
+    than the concrete around it, and the interface 2x);
+  * cracks appear on both sides of the bar: each side (beyond 1.5 bar
+    diameters) holds at least 30 % of the broken concrete bonds (a crack
+    stopped by the bar on one side would leave the other side nearly intact).
+rc_wall_short (bar up to mid-height, seed Fig. 7: an additional horizontal
+crack at about the top of the bar):
+  * a band of broken bonds near the bar top: the band from 0.05 H below to
+    0.2 H above the bar top (a quarter of the height) holds at least 1.25
+    times its height share of the broken concrete bonds, and its breaks span
+    at least a quarter of the wall width (a band, not a point);
+  * in the full-height wall the same band is not singled out (the contrast
+    shows that the bar end causes it).
+Deterministic: shipped data files, 1 rank.
+"""
+import json
+
+import numpy as np
+import pytest
+
+import experiments_common as ec
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    out = {}
+    for name in ("rc_wall", "rc_wall_short"):
+        wd = tmp_path_factory.mktemp(name)
+        out[name] = ec.run_deck(name, wd, np_=1)
+    return out
+
+
+def concrete_breaks(run, name):
+    v = ec.scene_vars(name)
+    b = ec.broken_bonds(run.dir)
+    H = v["H"]
+    # concrete bonds of the wall, leaving out the layers at the base and
+    # under the beam (flexural cracking of the end sections)
+    c = (b["type"] == 1) & (b["y"] > 0.06 * H) & (b["y"] < 0.97 * H)
+    return b, c, v
+
+
+def band_share(b, c, v, ytop):
+    H = v["H"]
+    lo, hi = ytop - 0.05 * H, ytop + 0.20 * H
+    inb = c & (b["y"] >= lo) & (b["y"] < hi)
+    share = inb.sum() / max(c.sum(), 1)
+    height_share = (hi - lo) / (0.91 * H)
+    extent = float(np.ptp(b["x"][inb])) if inb.sum() > 1 else 0.0
+    return share / height_share, extent
+
+
+def test_rc_wall_bar_intact_cracks_both_sides(runs):
+    b, c, v = concrete_breaks(runs["rc_wall"], "rc_wall")
+    steel = np.sum(b["type"] == 4)
+    iface = np.sum(b["type"] == 5)
+    assert c.sum() >= 50, c.sum()
+    assert steel == 0
+    data = (ec.INPUTS / "rc_wall" / "data.rc_wall.small").read_text()   # builder statistics line
+    stats = json.loads([l for l in data.splitlines()[:30] if l.startswith("# {")][0][2:])
+    assert iface <= 0.25 * stats["bonds_type5"], (iface, stats["bonds_type5"])
+    xb, db = v["xbar"], v["db"]
+    left = np.sum(c & (b["x"] < xb - 1.5 * db))
+    right = np.sum(c & (b["x"] > xb + 1.5 * db))
+    print(f"rc_wall: {c.sum()} concrete breaks, left {left}, right {right}, interface {iface}")
+    assert left >= 0.3 * c.sum() and right >= 0.3 * c.sum(), (left, right, c.sum())
+
+
+def test_rc_wall_short_band_at_bar_top(runs):
+    b, c, v = concrete_breaks(runs["rc_wall_short"], "rc_wall_short")
+    assert np.sum(b["type"] == 4) == 0
+    assert c.sum() >= 50, c.sum()
+    ratio, extent = band_share(b, c, v, v["ybar1"])
+    print(f"rc_wall_short: band at the bar top holds {ratio:.2f} x its height share, "
+          f"x-extent {extent:.3f} m")
+    assert ratio >= 1.25, ratio
+    assert extent >= 0.25 * v["W"], extent
+    # contrast: the same band of the full-height wall
+    b2, c2, v2 = concrete_breaks(runs["rc_wall"], "rc_wall")
+    ratio2, _ = band_share(b2, c2, v2, v["ybar1"])
+    print(f"rc_wall: the same band holds {ratio2:.2f} x its height share")
+    assert ratio2 < ratio

@@ -1,0 +1,51 @@
+"""The scene builder (tools/scenes) is deterministic and its packings are
+dense and overlap-free; the shipped data files are what it builds."""
+import json
+import sys
+
+import numpy as np
+
+import mortar_testlib as mt
+
+sys.path.insert(0, str(mt.ROOT / "tools"))
+from scenes import builder, packing, psd  # noqa: E402
+
+
+def test_rebuild_matches_shipped_small_specimen(tmp_path):
+    a = builder.build("specimen", small=True, seed=1)
+    builder.write(a, tmp_path, "specimen.small")
+    new = (tmp_path / "data.specimen.small").read_text().splitlines()[1:]
+    old = (mt.ROOT / "inputs" / "compression" / "data.specimen.small").read_text().splitlines()[1:]
+    assert new == old          # everything but the title line (the command)
+
+
+def test_dense_no_overlap_and_grading():
+    g = psd.parse("fuller:2e-3,4e-3")
+    p = packing.random_packing(g, 0.03, 0.03, seed=3)
+    # jammed random packings of such gradings reach 0.82-0.85 in 2D
+    assert 0.82 < p.phi < 0.86, p.phi
+    L = np.array([0.03, 0.03])
+    dx = p.x[:, None, :] - p.x[None, :, :]
+    dx -= L * np.round(dx / L)                      # periodic images
+    d = np.hypot(dx[..., 0], dx[..., 1]) + np.eye(len(p.x))
+    s = p.r[:, None] + p.r[None, :]
+    assert np.min(d - s) >= -1e-12                  # no overlap at all
+    # the drawn radii are kept to within 2 % (one common factor)
+    assert abs(p.info["radius_factor"] - 1) < 0.02
+    assert 2e-3 * 0.97 < 2 * p.r.min() and 2 * p.r.max() < 4e-3 * 1.03
+
+
+def test_shipped_files_statistics():
+    for deck, stem in (("compression", "specimen"), ("wall", "wall"), ("rc_wall", "rc_wall"),
+                       ("rc_wall_short", "rc_wall_short"), ("frame", "frame"),
+                       ("wall_frame", "wall_frame")):
+        for suffix in ("", ".small"):
+            text = (mt.ROOT / "inputs" / deck / f"data.{stem}{suffix}").read_text()
+            st = json.loads([l for l in text.splitlines()[:30] if l.startswith("# {")][0][2:])
+            assert st["phi_packing"] > 0.83, (deck, suffix, st["phi_packing"])
+            assert st["min_gap_over_d"] >= 0.0, (deck, suffix)
+            assert 4.0 < st["coordination"] < 5.5, (deck, suffix, st["coordination"])
+            header, sections = mt.data_file_counts(
+                mt.ROOT / "inputs" / deck / f"data.{stem}{suffix}")
+            assert header["atoms"] == st["atoms"] == len(sections["Atoms"])
+            assert header["bonds"] == st["bonds"] == len(sections["Bonds"])
