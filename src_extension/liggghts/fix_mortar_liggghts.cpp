@@ -11,6 +11,7 @@
 #include "memory.h"
 #include "modify.h"
 #include "neighbor.h"
+#include "output.h"
 #include "update.h"
 
 #include <mpi.h>
@@ -160,7 +161,7 @@ FixMortar::~FixMortar()
 
 int FixMortar::setmask()
 {
-  return POST_FORCE | END_OF_STEP | MIN_POST_FORCE | THERMO_ENERGY;
+  return POST_FORCE | END_OF_STEP | MIN_POST_FORCE | THERMO_ENERGY | POST_RUN;
 }
 
 void FixMortar::post_create()
@@ -388,6 +389,7 @@ void FixMortar::setup(int vflag)
     create_bonds();
     requests.clear();
   }
+  refresh_springs();
   compute_bonds(true, vflag);
   process_breaks();
   if (breaks_every > 0 && update->ntimestep % breaks_every == 0) refresh_local_array();
@@ -410,11 +412,24 @@ void FixMortar::min_post_force(int vflag)
   process_breaks();
 }
 
+/* Breaks are reduced over the ranks only when someone looks (as in the
+   LAMMPS fix): at output steps, local-array refreshes, the end of the run,
+   and whenever the global vector is read; each rank keeps its records
+   until then, so nothing is lost and the other steps need no global
+   synchronisation. */
+
 void FixMortar::end_of_step()
 {
-  if (check_every > 0 && update->ntimestep % check_every == 0) check_finite();
+  const bigint step = update->ntimestep;
+  if (check_every > 0 && step % check_every == 0) check_finite();
+  const bool refresh = breaks_every > 0 && step % breaks_every == 0;
+  if (refresh || step == output->next || step == update->laststep) process_breaks();
+  if (refresh) refresh_local_array();
+}
+
+void FixMortar::post_run()
+{
   process_breaks();
-  if (breaks_every > 0 && update->ntimestep % breaks_every == 0) refresh_local_array();
 }
 
 /* ---- bond creation ----------------------------------------------------- */
@@ -509,6 +524,11 @@ void FixMortar::create_bonds()
         b[TYPE] = static_cast<double>(req.type);
         b[R0] = r0;
         b[US] = 0.0;
+        const mortar::Springs ks = springs_of(req.type, atom->rmass[i], atom->rmass[j], r0);
+        b[KN] = ks.kn;
+        b[KS] = ks.ks;
+        b[CN] = ks.cn;
+        b[CS] = ks.cs;
         nbond_[i]++;
       }
     }
@@ -532,6 +552,29 @@ void FixMortar::grow_slots(int newmax)
 }
 
 /* ---- forces ------------------------------------------------------------ */
+
+/* The per-bond constants, cached in the slots (the same springs_of() as the
+   LAMMPS adapter's per-bond cache, so the values are identical). */
+
+void FixMortar::refresh_springs()
+{
+  double *rmass = atom->rmass;
+  for (int i = 0; i < atom->nlocal; i++)
+    for (int m = 0; m < nbond_[i]; m++) {
+      double *b = bonds_[i] + m * NSLOT;
+      const int j = atom->map(static_cast<int>(b[PARTNER]));
+      if (j < 0)
+        fail_one(format("fix %s mortar: bond partner %d of atom %d is missing at setup (step "
+                        "%lld): the bond is longer than the ghost cutoff covers (%g)", id,
+                        static_cast<int>(b[PARTNER]), atom->tag[i],
+                        static_cast<long long>(update->ntimestep), reach_));
+      const mortar::Springs k = springs_of(static_cast<int>(b[TYPE]), rmass[i], rmass[j], b[R0]);
+      b[KN] = k.kn;
+      b[KS] = k.ks;
+      b[CN] = k.cn;
+      b[CS] = k.cs;
+    }
+}
 
 mortar::Springs FixMortar::springs_of(int type, double mi, double mj, double r0) const
 {
@@ -589,7 +632,7 @@ void FixMortar::compute_bonds(bool setup_call, int vflag)
 template <bool DAMPED> void FixMortar::eval_bonds(double dt, int vflag)
 {
   double **x = atom->x, **v = atom->v, **omega = atom->omega;
-  double *radius = atom->radius, *rmass = atom->rmass;
+  double *radius = atom->radius;
   int *tag = atom->tag;
   const int nlocal = atom->nlocal;
   const bool tally = vflag && vflag_global;
@@ -619,7 +662,11 @@ template <bool DAMPED> void FixMortar::eval_bonds(double dt, int vflag)
       mortar::State s;
       s.r0 = b[R0];
       s.us = b[US];
-      const mortar::Springs k = springs_of(type, rmass[i], rmass[j], s.r0);
+      mortar::Springs k;
+      k.kn = b[KN];
+      k.ks = b[KS];
+      k.cn = b[CN];
+      k.cs = b[CS];
       const mortar::Result r = mortar::evaluate_at<DAMPED>(
           q, mortar::contact_fraction(radius[i], radius[j]), s, k, coeff[type].strength, dt);
 
@@ -877,6 +924,7 @@ double FixMortar::compute_scalar()
 
 double FixMortar::compute_vector(int n)
 {
+  process_breaks();    // collective, like every caller of compute_vector
   switch (n) {
     case 0: return static_cast<double>(count_intact());
     case 1: return static_cast<double>(broken_tension + broken_shear);
@@ -970,9 +1018,10 @@ int FixMortar::maxsize_restart()
 
 void FixMortar::write_restart(FILE *fp)
 {
+  process_breaks();    // every rank writes its part of the restart: collective
   if (comm->me != 0) return;
   std::vector<double> list;
-  list.push_back(1.0);    // format version
+  list.push_back(2.0);    // format version (2: 8 values per bond slot)
   list.push_back(nbondtypes);
   list.push_back(maxbond);
   list.push_back(static_cast<double>(broken_tension));
@@ -991,7 +1040,7 @@ void FixMortar::write_restart(FILE *fp)
 void FixMortar::restart(char *buf)
 {
   const double *list = reinterpret_cast<double *>(buf);
-  if (list[0] != 1.0)
+  if (list[0] != 2.0)
     fail_all(format("fix %s mortar: the restart file's fix mortar record has an unknown format",
                     id));
   const int ntypes = static_cast<int>(list[1]);

@@ -33,8 +33,11 @@ using LAMMPS_NS::bigint;
 
 class FixMortar : public LAMMPS_NS::Fix {
  public:
-  // One bond slot: partner ID, bond type, reference length, tangential displacement.
-  enum { PARTNER = 0, TYPE = 1, R0 = 2, US = 3, NSLOT = 4 };
+  // One bond slot: partner ID, bond type, reference length, tangential
+  // displacement, then the bond's spring and dashpot constants (a cache:
+  // they depend on the masses and r0 when given by vp/vs; refreshed at every
+  // setup, so that fix_modify bond_coeff or set mass between runs apply).
+  enum { PARTNER = 0, TYPE = 1, R0 = 2, US = 3, KN = 4, KS = 5, CN = 6, CS = 7, NSLOT = 8 };
   enum class DtCheck { off, warn, error };
 
   // Coefficients of one bond type (the keywords of LAMMPS's bond_coeff mortar).
@@ -56,6 +59,7 @@ class FixMortar : public LAMMPS_NS::Fix {
   void post_force(int);
   void min_post_force(int);
   void end_of_step();
+  void post_run();
   double compute_scalar();
   double compute_vector(int);
   double extend_cut_ghost();
@@ -138,6 +142,7 @@ class FixMortar : public LAMMPS_NS::Fix {
   void parse_bond_coeff(int narg, char **arg);
   void add_create_request(int narg, char **arg);
   void create_bonds();
+  void refresh_springs();
   void grow_slots(int newmax);
   void compute_bonds(bool setup_call, int vflag);
   template <bool DAMPED> void eval_bonds(double dt, int vflag);
