@@ -42,7 +42,7 @@ def input_parser() -> argparse.ArgumentParser:
                    help="without a data file: mass = density x disc area (default 1)")
     g.add_argument("--no-mdanalysis", action="store_true",
                    help="read the data file with the package's own parser only (same result; "
-                   "skips MDAnalysis, ~15 s for 100,000 atoms and 300,000 bonds)")
+                   "skips MDAnalysis: ~6 s and 185 MB for 100,000 atoms and 300,000 bonds)")
     g.add_argument("--include-unbonded", action="store_true",
                    help="count discs that never had a bond (platens, loose grains) as "
                    "fragments too")
