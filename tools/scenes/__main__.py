@@ -91,6 +91,14 @@ def main(argv=None):
     i = sub.add_parser("info", help="print the statistics stored in a data file")
     i.add_argument("data")
     i.set_defaults(func=cmd_info)
+    e = sub.add_parser("experiments", help="run the six decks and make docs/figures "
+                                            "(python3 -m scenes experiments --help)",
+                       add_help=False)
+    e.set_defaults(func=None)
+    argv = sys.argv[1:] if argv is None else argv
+    if argv and argv[0] == "experiments":
+        from . import experiments
+        return experiments.main(argv[1:])
     args = ap.parse_args(argv)
     args.func(args)
 
