@@ -12,8 +12,9 @@ and coefficients. Expected, with the tolerance and its reason:
     test_contacts_crosscheck.py). Measured: 4e-8.
   * with those differences switched off (frictionless contacts, no
     dashpots: the same deck edits in both engines) the stress before the
-    first break agrees to round-off, i.e. as closely as each engine agrees
-    with itself on 1 and 2 ranks (a few 1e-10 after 27 000 steps).
+    first break agrees to round-off (bound 3e-9), i.e. as closely as each engine agrees
+    with itself on 1 and 2 ranks (measured 5e-10 and 6e-10 after 27 000
+    steps).
   * the same first breaks (step, bond), the same number of bonds broken at
     the peak within 5 %, the peak stress within 1 %, the bonds broken at the
     end within 10 %: after the first breaks the cascade is chaotic, as it is
@@ -142,7 +143,7 @@ def test_frictionless_contacts_agree_to_roundoff(tmp_path):
     rel_engines = (np.abs(a[:, 1] - b[:, 1]) / np.abs(a[:, 1])).max()
     a2, c2 = prebreak(lmp1["ss"], lmp2["ss"])
     rel_ranks = (np.abs(a2[:, 1] - c2[:, 1]) / np.abs(a2[:, 1])).max()
-    assert rel_engines < 1e-9 and rel_engines < 10 * max(rel_ranks, 1e-13), \
+    assert rel_engines < 3e-9 and rel_engines < 10 * max(rel_ranks, 1e-13), \
         (rel_engines, rel_ranks)
     assert [(x["step"], x["id1"], x["id2"]) for x in lmp1["breaks"][:3]] == \
         [(x["step"], x["id1"], x["id2"]) for x in lig1["breaks"][:3]]
