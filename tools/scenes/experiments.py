@@ -102,7 +102,9 @@ def figures(deck, small, out, figdir):
     analysis(["figures"] + common + ["--stages", st, "--kinds", "cracks",
                                      "-o", str(figdir / f"{tag}_cracks.png")], out)
     if deck.startswith("rc_wall"):
-        analysis(["figures"] + common + ["--stages", st, "--kinds", "forces",
+        # colour scale clipped at about the concrete bond strength (the bar's
+        # bonds carry ~10x more and would wash out the concrete)
+        analysis(["figures"] + common + ["--stages", st, "--kinds", "forces", "--fmax", "1.5e5",
                                          "-o", str(figdir / f"{tag}_forces.png")], out)
     if deck == "compression":
         analysis(["curve", "--table", "stress_strain.txt", "--x", "strain", "--y", "stress_MPa",
