@@ -71,12 +71,32 @@ def _steps(out):
     return sorted(int(re.findall(r"atoms\.(\d+)\.dump", f.name)[0]) for f in files)
 
 
-def _pick(steps, n=5):
-    """n stages spread over the snapshots, first and last included."""
+def _pick(steps, out, n=5):
+    """n stages: the start, the last snapshot before the first break, the
+    first snapshots by which a third and two thirds of the breaks have
+    happened, the end (equally spaced snapshots if that gives fewer)."""
     if len(steps) <= n:
         return steps
-    idx = [round(k * (len(steps) - 1) / (n - 1)) for k in range(n)]
-    return [steps[i] for i in idx]
+    brk = []
+    log = out / "breaks.log"
+    if log.exists():
+        brk = sorted(int(l.split()[0]) for l in log.read_text().splitlines()
+                     if l.strip() and not l.startswith("#"))
+    picked = {steps[0], steps[-1]}
+    if brk:
+        before = [s for s in steps if s < brk[0]]
+        if before:
+            picked.add(before[-1])
+        for frac in (1 / 3, 2 / 3):
+            target = brk[min(len(brk) - 1, int(frac * len(brk)))]
+            after = [s for s in steps if s >= target]
+            if after:
+                picked.add(after[0])
+    for k in range(n):                         # fill up with equally spaced snapshots
+        if len(picked) >= n:
+            break
+        picked.add(steps[round(k * (len(steps) - 1) / (n - 1))])
+    return sorted(picked)[:n] if len(picked) > n else sorted(picked)
 
 
 def analysis(args, out, cwd=None):
@@ -93,7 +113,7 @@ def figures(deck, small, out, figdir):
     stem = {"compression": "specimen"}.get(deck, deck) + (".small" if small else "")
     data = ROOT / "inputs" / deck / f"data.{stem}"
     tag = deck + ("_small" if small else "")
-    steps = _pick(_steps(out))
+    steps = _pick(_steps(out), out)
     common = ["--data", str(data), "--dump", "atoms.*.dump", "--bonds", "bonds.*.dump",
               "--breaks", "breaks.log", "--log", "log.lammps"]
     st = ",".join(str(s) for s in steps)
