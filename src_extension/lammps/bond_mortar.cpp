@@ -87,21 +87,21 @@ void BondMortar::coeff(int narg, char **arg)
         error->all(FLERR, "bond_coeff mortar: {} must be a finite number > 0, got {}", name, val);
       return v;
     };
+    auto nonnegative = [&](const char *name) {
+      double v = utils::numeric(FLERR, val, false, lmp);
+      if (!(v >= 0.0) || !std::isfinite(v))
+        error->all(FLERR, "bond_coeff mortar: {} must be a finite number >= 0, got {}", name, val);
+      return v;
+    };
     if (strcmp(key, "kn") == 0) kn_ = positive("kn");
     else if (strcmp(key, "ks") == 0) ks_ = positive("ks");
     else if (strcmp(key, "vp") == 0) vp_ = positive("vp");
     else if (strcmp(key, "vs") == 0) vs_ = positive("vs");
     else if (strcmp(key, "tension") == 0) parse_strength("tension", val, s.tension);
     else if (strcmp(key, "cohesion") == 0) parse_strength("cohesion", val, s.cohesion);
-    else if (strcmp(key, "friction") == 0) {
-      s.friction = utils::numeric(FLERR, val, false, lmp);
-      if (!(s.friction >= 0.0) || !std::isfinite(s.friction))
-        error->all(FLERR, "bond_coeff mortar: friction must be a finite number >= 0, got {}", val);
-    } else if (strcmp(key, "damp") == 0) {
-      damp_ = utils::numeric(FLERR, val, false, lmp);
-      if (!(damp_ >= 0.0) || !std::isfinite(damp_))
-        error->all(FLERR, "bond_coeff mortar: damp must be a finite number >= 0, got {}", val);
-    } else
+    else if (strcmp(key, "friction") == 0) s.friction = nonnegative("friction");
+    else if (strcmp(key, "damp") == 0) damp_ = nonnegative("damp");
+    else
       error->all(FLERR,
                  "bond_coeff mortar: unknown keyword '{}' (expected kn ks vp vs tension "
                  "cohesion friction damp)",
