@@ -31,9 +31,21 @@ add_library(mortar SHARED
 target_include_directories(mortar PUBLIC ${LAMMPS_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/src_extension/lammps)
 target_compile_definitions(mortar PUBLIC LAMMPS_SMALLBIG)
 target_link_libraries(mortar PUBLIC mortar_law ${LAMMPS_LIBRARY} MPI::MPI_CXX)
-# -fno-math-errno: sqrt need not set errno, so it stays one instruction;
-# results are unchanged (no fast-math).
-target_compile_options(mortar PRIVATE -Wall -Wextra -Wno-unused-parameter -fno-math-errno)
+# -fno-math-errno: sqrt need not set errno, so it stays one instruction.
+# -fno-trapping-math: lets the compiler evaluate both sides of a select
+# (branch-free failure test), which the bond loop needs to vectorise.
+# -fopenmp-simd: honours `#pragma omp simd` without the OpenMP runtime.
+# None of them changes a result (no fast-math).
+target_compile_options(mortar PRIVATE -Wall -Wextra -Wno-unused-parameter -fno-math-errno
+                       -fno-trapping-math -fopenmp-simd)
+# The bond loop vectorises across bonds with gathers (AVX2 or AVX-512).
+# "native" builds for this machine's CPU; set MORTAR_ARCH to e.g.
+# x86-64-v3 when the build and compute nodes differ, or to "" for the
+# compiler's generic target (no gathers: about 1.7x slower bonds).
+set(MORTAR_ARCH "native" CACHE STRING "-march= for libmortar (empty: compiler default)")
+if(MORTAR_ARCH)
+  target_compile_options(mortar PRIVATE -march=${MORTAR_ARCH})
+endif()
 
 add_executable(lmp-mortar src_extension/lammps/main.cpp)
 target_link_libraries(lmp-mortar PRIVATE mortar)

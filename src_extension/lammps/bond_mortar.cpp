@@ -17,6 +17,7 @@
 #include <cmath>
 #include <algorithm>
 #include <cstring>
+#include <limits>
 
 using namespace LAMMPS_NS;
 
@@ -248,6 +249,15 @@ void BondMortar::rebuild_cache()
       }
     }
   }
+  // Chunks whose bonds all have one type get its constants broadcast.
+  chunk_type_.assign((nbondlist + chunk_size - 1) / chunk_size, 0);
+  for (int chunk = 0, start = 0; start < nbondlist; chunk++, start += chunk_size) {
+    const int end = std::min(start + chunk_size, nbondlist);
+    int common = bondlist[start][2];
+    for (int n = start; n < end && common > 0; n++)
+      if (bondlist[n][2] != common) common = 0;
+    chunk_type_[chunk] = common;
+  }
   cache_valid = true;
   cache_ncalls = neighbor->ncalls;
 }
@@ -285,100 +295,188 @@ void BondMortar::compute(int eflag, int vflag)
   fix->history_stale = true;
 }
 
+namespace {
+
+using mortar::Strength;
+
+// The law's results for a chunk of the bond list, one lane per bond.
+struct LawChunk {
+  enum Flags : int { broken = 1, nonfinite = 2 };
+  static constexpr int size = BondMortar::chunk_size;
+  alignas(64) double fx[size], fy[size], ti[size], tj[size];
+  alignas(64) double fn_el[size], fs_el[size], energy[size];
+  alignas(64) int failure[size];
+};
+
+// What the law reads for a chunk: LAMMPS's flat per-atom arrays, the bond
+// list and the bond-ordered working arrays of BondMortar.
+struct LawInput {
+  const double *x, *v, *omega;
+  const int *rows;    // bond list rows (i, j, type) of the chunk
+  double *us;         // of the chunk, advanced in place
+  const double *r0, *fraction, *kn_bond, *ks_bond, *cn_bond, *cs_bond;    // of the chunk
+  const double *kn_type, *ks_type;
+  const Strength *strength_type;
+  double dt;
+};
+
+// One bond of a chunk: scalars in, arrays out, so that the calling
+// `omp simd` loop has no struct locals of its own to privatise and
+// vectorises across bonds. An inactive entry (type <= 0) keeps its us and
+// gets no force. Returns LawChunk::Flags.
+template <bool DAMPED, bool EVFLAG>
+inline int evaluate_lane(LawChunk &out, int c, bool active, double dx, double dy, double dvx,
+                         double dvy, double wi, double wj, double fraction, double r0, double &us,
+                         double kn, double ks, double cn, double cs, const Strength &strength,
+                         double dt)
+{
+  mortar::Kinematics q;
+  q.dx = dx;
+  q.dy = dy;
+  q.dvx = dvx;
+  q.dvy = dvy;
+  q.wi = wi;
+  q.wj = wj;
+  mortar::Springs k;
+  k.kn = kn;
+  k.ks = ks;
+  k.cn = cn;
+  k.cs = cs;
+  mortar::State s;
+  s.r0 = r0;
+  s.us = us;
+  const mortar::Result r = mortar::evaluate_at<DAMPED>(q, fraction, s, k, strength, dt);
+  const bool fails = active && r.failure != mortar::Failure::none;
+  us = active ? s.us : us;
+  out.fx[c] = active ? r.fx : 0.0;
+  out.fy[c] = active ? r.fy : 0.0;
+  out.ti[c] = active ? r.ti : 0.0;
+  out.tj[c] = active ? r.tj : 0.0;
+  out.fn_el[c] = r.fn_elastic;
+  out.fs_el[c] = r.fs_elastic;
+  out.failure[c] = fails ? static_cast<int>(r.failure) : 0;
+  if (EVFLAG) out.energy[c] = active ? r.energy : 0.0;
+  const bool finite = std::fabs(r.fn + r.fs) <= std::numeric_limits<double>::max();
+  return (fails ? LawChunk::broken : 0) | (active && !finite ? LawChunk::nonfinite : 0);
+}
+
+// The law for `count` bonds, vectorised across bonds (gathers of the
+// atoms' state). UNIFORM: every active bond of the chunk has type
+// `uniform_type`, so its constants are broadcast rather than gathered.
+// Returns the union of the lanes' LawChunk::Flags.
+template <bool DAMPED, bool PERBOND, bool EVFLAG, bool UNIFORM>
+int law_pass(const LawInput &in, int count, int uniform_type, LawChunk &out)
+{
+  const double *__restrict x = in.x;
+  const double *__restrict v = in.v;
+  const double *__restrict omega = in.omega;
+  const int *__restrict rows = in.rows;
+  double *__restrict us = in.us;
+  const double *__restrict r0 = in.r0;
+  const double *__restrict fraction = in.fraction;
+  const double *__restrict kn_bond = in.kn_bond, *__restrict ks_bond = in.ks_bond;
+  const double *__restrict cn_bond = in.cn_bond, *__restrict cs_bond = in.cs_bond;
+  const double *__restrict kn_type = in.kn_type, *__restrict ks_type = in.ks_type;
+  const Strength *__restrict strength_type = in.strength_type;
+  const Strength uniform_strength = strength_type[uniform_type];
+  const double uniform_kn = kn_type[uniform_type], uniform_ks = ks_type[uniform_type];
+  const double dt = in.dt;
+  int flags = 0;
+
+#pragma omp simd reduction(| : flags)
+  for (int c = 0; c < count; c++) {
+    const int listed_type = rows[3 * c + 2];
+    const int type = UNIFORM ? uniform_type : (listed_type > 0 ? listed_type : 0);
+    const int i3 = 3 * rows[3 * c], j3 = 3 * rows[3 * c + 1];
+    const double kn_c = PERBOND ? kn_bond[c] : (UNIFORM ? uniform_kn : kn_type[type]);
+    const double ks_c = PERBOND ? ks_bond[c] : (UNIFORM ? uniform_ks : ks_type[type]);
+    const double cn_c = DAMPED ? cn_bond[c] : 0.0;
+    const double cs_c = DAMPED ? cs_bond[c] : 0.0;
+    flags |= evaluate_lane<DAMPED, EVFLAG>(
+        out, c, listed_type > 0, x[j3] - x[i3], x[j3 + 1] - x[i3 + 1], v[j3] - v[i3],
+        v[j3 + 1] - v[i3 + 1], omega[i3 + 2], omega[j3 + 2], fraction[c], r0[c], us[c], kn_c,
+        ks_c, cn_c, cs_c, UNIFORM ? uniform_strength : strength_type[type], dt);
+  }
+  return flags;
+}
+
+}    // namespace
+
 template <bool DAMPED, bool PERBOND, bool EVFLAG> void BondMortar::eval()
 {
-  // Flat views of LAMMPS's contiguous per-atom arrays: one load less per access.
-  const double *__restrict x = atom->x[0];
-  const double *__restrict v = atom->v[0];
-  const double *__restrict omega = atom->omega[0];
   double *__restrict f = atom->f[0];
   double *__restrict torque = atom->torque[0];
+  const double *__restrict x = atom->x[0];
   int *bondlist = neighbor->nbondlist ? neighbor->bondlist[0] : nullptr;    // rows of 3
   const int nbondlist = neighbor->nbondlist;
   const int nlocal = atom->nlocal;
-  // Setup recomputes forces at a step already taken: no new displacement.
-  const double dt = update->setupflag ? 0.0 : update->dt;
-  double *__restrict us = us_.data();
-  const double *kn_type = kn.data(), *ks_type = ks.data();
-  const mortar::Strength *strength_type = strength.data();
-  const double *__restrict r0 = r0_.data();
-  const double *__restrict fraction = fraction_.data();
 
-  // The bond list is ordered by owner atom: the owner's state is loaded
-  // once and its force and torque summed in registers over its run of bonds.
-  int owner3 = -3;
-  double xi = 0, yi = 0, vxi = 0, vyi = 0, wi = 0, fxi = 0, fyi = 0, tzi = 0;
-  auto flush_owner = [&]() {
-    if (owner3 < 0) return;
+  LawInput in = LawInput();
+  in.x = atom->x[0];    // flat views of LAMMPS's contiguous per-atom arrays
+  in.v = atom->v[0];
+  in.omega = atom->omega[0];
+  in.kn_type = kn.data();
+  in.ks_type = ks.data();
+  in.strength_type = strength.data();
+  // Setup recomputes forces at a step already taken: no new displacement.
+  in.dt = update->setupflag ? 0.0 : update->dt;
+
+  // Two passes over chunks of the bond list. The first evaluates the law
+  // for every bond of the chunk with no writes to shared atoms, so the
+  // compiler can vectorise it across bonds; the second adds the forces to
+  // the atoms, which needs the bond order (two bonds may share an atom).
+  // Chunks keep the intermediate forces in L1.
+  LawChunk out;
+  for (int start = 0, chunk = 0; start < nbondlist; start += chunk_size, chunk++) {
+    const int count = std::min(chunk_size, nbondlist - start);
+    const int *rows = bondlist + 3 * start;
+    in.rows = rows;
+    in.us = us_.data() + start;
+    in.r0 = r0_.data() + start;
+    in.fraction = fraction_.data() + start;
+    if (PERBOND) {
+      in.kn_bond = kn_.data() + start;
+      in.ks_bond = ks_.data() + start;
+    }
+    if (DAMPED) {
+      in.cn_bond = cn_.data() + start;
+      in.cs_bond = cs_.data() + start;
+    }
+    const int uniform_type = chunk_type_[chunk];
+    const int flags = uniform_type > 0
+        ? law_pass<DAMPED, PERBOND, EVFLAG, true>(in, count, uniform_type, out)
+        : law_pass<DAMPED, PERBOND, EVFLAG, false>(in, count, 0, out);
+    const double *fx = out.fx, *fy = out.fy, *ti = out.ti, *tj = out.tj, *energy = out.energy;
+
+    if (flags & LawChunk::nonfinite) report_nonfinite_in(start, count, fx, fy);
+    if (flags & LawChunk::broken) break_bonds(start, count, out.failure, out.fn_el, out.fs_el);
+
+    // Owner atoms come in runs (the list is ordered by owner): their force
+    // and torque are summed in registers over the run.
+    int owner3 = 3 * rows[0];
+    double fxi = 0.0, fyi = 0.0, tzi = 0.0;
+    for (int c = 0; c < count; c++) {
+      const int i3 = 3 * rows[3 * c], j3 = 3 * rows[3 * c + 1];
+      if (i3 != owner3) {
+        f[owner3] += fxi;
+        f[owner3 + 1] += fyi;
+        torque[owner3 + 2] += tzi;
+        owner3 = i3;
+        fxi = fyi = tzi = 0.0;
+      }
+      fxi += fx[c];
+      fyi += fy[c];
+      tzi += ti[c];
+      f[j3] -= fx[c];
+      f[j3 + 1] -= fy[c];
+      torque[j3 + 2] += tj[c];
+      if (EVFLAG && rows[3 * c + 2] > 0)
+        tally(i3 / 3, j3 / 3, nlocal, energy[c], fx[c], fy[c], x[i3] - x[j3], x[i3 + 1] - x[j3 + 1]);
+    }
     f[owner3] += fxi;
     f[owner3 + 1] += fyi;
     torque[owner3 + 2] += tzi;
-  };
-
-  mortar::Springs k;
-  for (int n = 0; n < nbondlist; n++) {
-    const int type = bondlist[3 * n + 2];
-    if (type <= 0) continue;
-    const int i3 = 3 * bondlist[3 * n], j3 = 3 * bondlist[3 * n + 1];
-    if (i3 != owner3) {
-      flush_owner();
-      owner3 = i3;
-      xi = x[i3];
-      yi = x[i3 + 1];
-      vxi = v[i3];
-      vyi = v[i3 + 1];
-      wi = omega[i3 + 2];
-      fxi = fyi = tzi = 0.0;
-    }
-
-    mortar::Kinematics q;
-    q.dx = x[j3] - xi;
-    q.dy = x[j3 + 1] - yi;
-    q.dvx = v[j3] - vxi;
-    q.dvy = v[j3 + 1] - vyi;
-    q.wi = wi;
-    q.wj = omega[j3 + 2];
-    mortar::State s;
-    s.r0 = r0[n];
-    s.us = us[n];
-    if (PERBOND) {
-      k.kn = kn_[n];
-      k.ks = ks_[n];
-      if (DAMPED) {
-        k.cn = cn_[n];
-        k.cs = cs_[n];
-      }
-    } else {
-      k.kn = kn_type[type];
-      k.ks = ks_type[type];
-    }
-
-    const mortar::Result r =
-        mortar::evaluate_at<DAMPED>(q, fraction[n], s, k, strength_type[type], dt);
-    us[n] = s.us;
-    if (!std::isfinite(r.fn + r.fs)) report_nonfinite(i3 / 3, j3 / 3, r0[n], s.us);
-
-    if (r.failure != mortar::Failure::none) {
-      const int i = i3 / 3, j = j3 / 3;
-      bondlist[3 * n + 2] = 0;
-      history_of_[n] = nullptr;
-      const int slot = fix->find_slot(i, atom->tag[j]);
-      atom->bond_type[i][slot] = 0;
-      fix->record_break(i, j, slot, type, static_cast<int>(r.failure), r.fn_elastic,
-                        r.fs_elastic);
-      continue;
-    }
-
-    fxi += r.fx;
-    fyi += r.fy;
-    tzi += r.ti;
-    f[j3] -= r.fx;
-    f[j3 + 1] -= r.fy;
-    torque[j3 + 2] += r.tj;
-
-    if (EVFLAG) tally(i3 / 3, j3 / 3, nlocal, r.energy, r, -q.dx, -q.dy);
   }
-  flush_owner();
 }
 
 /* A NaN or infinite bond force would spread silently through the system:
@@ -396,11 +494,52 @@ void BondMortar::report_nonfinite(int i, int j, double r0, double us)
              v[j][0], v[j][1], r0, us);
 }
 
+/* Bonds of one chunk that failed this step: off in the bond list and in
+   the owner's bond slots, and logged by fix mortar. */
+
+void BondMortar::break_bonds(int start, int count, const int *failure, const double *fn_el,
+                             const double *fs_el)
+{
+  int *rows = neighbor->bondlist[0] + 3 * start;
+  for (int c = 0; c < count; c++) {
+    if (!failure[c]) continue;
+    const int i = rows[3 * c], j = rows[3 * c + 1], type = rows[3 * c + 2];
+    rows[3 * c + 2] = 0;
+    history_of_[start + c] = nullptr;
+    const int slot = fix->find_slot(i, atom->tag[j]);
+    atom->bond_type[i][slot] = 0;
+    fix->record_break(i, j, slot, type, failure[c], fn_el[c], fs_el[c]);
+  }
+}
+
+/* Find the bond of a chunk whose force is not finite and stop there. A
+   bond whose infinite force also broke it carries no force, so the atoms'
+   state is checked as well. */
+
+void BondMortar::report_nonfinite_in(int start, int count, const double *fx, const double *fy)
+{
+  const int *rows = neighbor->bondlist[0] + 3 * start;
+  double **x = atom->x, **v = atom->v, **omega = atom->omega;
+  auto finite_atom = [&](int i) {
+    return std::isfinite(x[i][0] + x[i][1] + v[i][0] + v[i][1] + omega[i][2]);
+  };
+  for (int c = 0; c < count; c++) {
+    const int i = rows[3 * c], j = rows[3 * c + 1];
+    const double us = us_[start + c];
+    if (rows[3 * c + 2] > 0 &&
+        (!std::isfinite(fx[c] + fy[c] + us) || !finite_atom(i) || !finite_atom(j)))
+      report_nonfinite(i, j, r0_[start + c], us);
+  }
+  error->one(FLERR, "bond_style mortar: non-finite bond force at step {} in bond list entries "
+                    "{}-{}, but no bond or atom state there is non-finite",
+             update->ntimestep, start, start + count - 1);
+}
+
 /* Energy and virial of a non-central pair force (fx, fy) on i, with
    del = x_i - x_j; the convention of LAMMPS's granular pair styles. */
 
-void BondMortar::tally(int i, int j, int nlocal, double ebond, const mortar::Result &r,
-                       double delx, double dely)
+void BondMortar::tally(int i, int j, int nlocal, double ebond, double fx, double fy, double delx,
+                       double dely)
 {
   if (eflag_either) {
     if (eflag_global) energy += ebond;
@@ -410,7 +549,7 @@ void BondMortar::tally(int i, int j, int nlocal, double ebond, const mortar::Res
     }
   }
   if (vflag_either) {
-    const double v0 = delx * r.fx, v1 = dely * r.fy, v3 = delx * r.fy;
+    const double v0 = delx * fx, v1 = dely * fy, v3 = delx * fy;
     if (vflag_global) {
       virial[0] += v0;
       virial[1] += v1;
@@ -524,6 +663,7 @@ double BondMortar::single(int type, double rsq, int i, int j, double &fforce)
 double BondMortar::memory_usage()
 {
   const double per_bond = r0_.capacity() + us_.capacity() + fraction_.capacity() +
+                         0.5 * chunk_type_.capacity() +
                          kn_.capacity() + ks_.capacity() + cn_.capacity() + cs_.capacity() +
                          history_of_.capacity();
   return Bond::memory_usage() + per_bond * sizeof(double);

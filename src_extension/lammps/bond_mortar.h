@@ -42,6 +42,8 @@ class BondMortar : public Bond {
   bool uses_wave_speeds(int type) const { return speed_given[type]; }
   double p_wave_speed(int type) const { return vp[type]; }
   void invalidate_cache() { cache_valid = false; }
+  // Bonds per chunk of the two-pass force loop (law, then scatter).
+  static constexpr int chunk_size = 256;
   // Write the working copy of us back to the atoms' history, if stale.
   void sync_history();
 
@@ -59,6 +61,7 @@ class BondMortar : public Bond {
   std::vector<double> r0_, us_, fraction_;   // hot: every step
   std::vector<double> kn_, ks_, cn_, cs_;     // per bond only when needed
   std::vector<double *> history_of_;         // cold: write-back targets
+  std::vector<int> chunk_type_;              // per chunk: its one bond type, or 0
   bool per_bond_springs;                     // some type uses vp/vs
   bool cache_valid;
   bigint cache_ncalls;
@@ -69,8 +72,11 @@ class BondMortar : public Bond {
   void allocate();
   void rebuild_cache();
   template <bool DAMPED, bool PERBOND, bool EVFLAG> void eval();
-  void tally(int i, int j, int nlocal, double energy, const mortar::Result &r, double delx,
+  void tally(int i, int j, int nlocal, double energy, double fx, double fy, double delx,
              double dely);
+  void break_bonds(int start, int count, const int *failure, const double *fn_el,
+                   const double *fs_el);
+  void report_nonfinite_in(int start, int count, const double *fx, const double *fy);
   void report_nonfinite(int i, int j, double r0, double us);
   bool parse_strength(const char *keyword, const char *value, double &out);
 };

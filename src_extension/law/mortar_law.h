@@ -86,11 +86,12 @@ inline double dashpot(double zeta, double k, double mi, double mj) {
   return 2.0 * zeta * std::sqrt(k * mi * mj / (mi + mj));
 }
 
+// Branch-free (selects only), so that engines can vectorise over bonds.
 inline Failure failure_of(double fn_elastic, double fs_elastic, const Strength &s) {
-  if (fn_elastic > s.tension) return Failure::tension;
+  const bool tension = fn_elastic > s.tension;
   const double compression = fn_elastic < 0.0 ? -fn_elastic : 0.0;
-  if (std::fabs(fs_elastic) > s.cohesion + s.friction * compression) return Failure::shear;
-  return Failure::none;
+  const bool shear = std::fabs(fs_elastic) > s.cohesion + s.friction * compression;
+  return tension ? Failure::tension : (shear ? Failure::shear : Failure::none);
 }
 
 // Angular frequency squared of the bond's fastest mode when the discs
@@ -156,13 +157,14 @@ inline Result evaluate_at(const Kinematics &q, double fraction, State &state, co
   }
   out.energy = 0.5 * (k.kn * stretch * stretch + k.ks * state.us * state.us);
 
+  // A failed bond carries no force: selects rather than an early return,
+  // so that the law stays branch-free.
   out.failure = failure_of(out.fn_elastic, out.fs_elastic, s);
-  if (out.failure != Failure::none) return out;
-
-  out.fx = out.fn * nx - out.fs * tx;
-  out.fy = out.fn * ny - out.fs * ty;
-  out.ti = -li * out.fs;
-  out.tj = -lj * out.fs;
+  const bool holds = out.failure == Failure::none;
+  out.fx = holds ? out.fn * nx - out.fs * tx : 0.0;
+  out.fy = holds ? out.fn * ny - out.fs * ty : 0.0;
+  out.ti = holds ? -li * out.fs : 0.0;
+  out.tj = holds ? -lj * out.fs : 0.0;
   return out;
 }
 

@@ -12,9 +12,11 @@ runs, then pair_style none with a ghost cutoff). The measure is the
                            / (bonds x steps)
 
 i.e. core-nanoseconds per bond update (for one rank: Bond time /
-(bonds x steps)). mortar is run with kn/ks, no damping and unbreakable
-bonds (tension and cohesion inf). The "Modify" line is reported as well:
-fix mortar runs in it, so work moved from the bond style into the fix
+(bonds x steps)). The headline mortar run uses kn/ks, no damping and
+unbreakable bonds (tension and cohesion inf; the failure test still runs
+for every bond); the variants (VARIANTS, --variants) add wave speeds with
+dashpots, and two interleaved bond types. The "Modify" line is reported as
+well: fix mortar runs in it, so work moved from the bond style into the fix
 shows up there and not in the ratio.
 
 Usage:
@@ -26,6 +28,7 @@ Python 3 standard library only (numpy is not needed).
 
 import argparse
 import json
+import math
 import os
 import re
 import shutil
@@ -55,7 +58,7 @@ atom_modify     map array sort 1000 1.0
 # lj units: the hex scale is a reduced density; 2/sqrt(3) gives spacing 1
 lattice         hex 1.1547005383792515
 region          box block 0 {nx} 0 {nyc} -0.5 0.5
-create_box      1 box bond/types 1 extra/bond/per/atom 6 extra/special/per/atom 8
+create_box      1 box bond/types {bond_types} extra/bond/per/atom 6 extra/special/per/atom 8
 create_atoms    1 box
 set             group all diameter 1.0
 set             group all density/disc 1.0
@@ -67,8 +70,7 @@ pair_coeff      * *
 neighbor        0.1 bin
 {bond_block}
 special_bonds   lj/coul 0 1 1
-create_bonds    many all all 1 0.9 1.02
-special_bonds   lj/coul 1 1 1
+{create_block}special_bonds   lj/coul 1 1 1
 {fix_block}
 # no pair forces in the timed runs
 pair_style      none
@@ -83,16 +85,47 @@ run             {warmup}
 run             {steps}
 """
 
-BOND = {
-    "mortar": ("bond_style      mortar\n"
-               f"bond_coeff      1 kn {KN} ks {KS} tension inf cohesion inf damp 0\n"),
+# Wave speeds giving the same kn and ks (kn = m vp^2 / r0^2, m = pi/4, r0 = 1).
+MASS = math.pi / 4.0
+VP, VS = math.sqrt(KN / MASS), math.sqrt(KS / MASS)
+ONE_TYPE = "create_bonds    many all all 1 0.9 1.02\n"
+# Two bond types of the same constants, interleaved in the bond list (by
+# atom-ID parity), so that no chunk of the bond loop has a single type.
+TWO_TYPES = ("variable        odd atom \"id % 2\"\n"
+             "group           odd variable odd\n"
+             "group           even subtract all odd\n"
+             "create_bonds    many odd odd 1 0.9 1.02\n"
+             "create_bonds    many even even 1 0.9 1.02\n"
+             "create_bonds    many odd even 2 0.9 1.02\n")
+
+# style -> (bond_style + bond_coeff lines, fix lines, bond types, create_bonds lines).
+# "mortar" is the headline: kn/ks given, undamped, unbreakable (tension and
+# cohesion inf) so that the bond count stays fixed. The others show what a
+# deck's choices cost: wave speeds (per-bond springs) with dashpots and
+# finite strengths never reached, and two interleaved bond types.
+VARIANTS = {
     "harmonic": ("bond_style      harmonic\n"
-                 f"bond_coeff      1 {KN / 2.0} 1.0\n"),
+                 f"bond_coeff      * {KN / 2.0} 1.0\n", "", 1, ONE_TYPE),
+    "mortar": ("bond_style      mortar\n"
+               f"bond_coeff      * kn {KN} ks {KS} tension inf cohesion inf damp 0\n",
+               "fix             m all mortar dtcheck off\n", 1, ONE_TYPE),
+    "mortar_wave_damped": ("bond_style      mortar\n"
+                           f"bond_coeff      * vp {VP:.12g} vs {VS:.12g} tension 1e6 cohesion 1e6 "
+                           "friction 0.5 damp 0.05\n",
+                           "fix             m all mortar dtcheck off\n", 1, ONE_TYPE),
+    "mortar_two_types": ("bond_style      mortar\n"
+                         f"bond_coeff      * kn {KN} ks {KS} tension inf cohesion inf damp 0\n",
+                         "fix             m all mortar dtcheck off\n", 2, TWO_TYPES),
 }
-FIX = {
-    "mortar": "fix             m all mortar dtcheck off\n",
-    "harmonic": "",
-}
+
+
+def deck(style: str, nx: int, nyc: int, steps: int, warmup: int, temp: float = 1e-3,
+         seed: int = 84923) -> str:
+    """The lattice deck for one style/variant of VARIANTS."""
+    bond_block, fix_block, bond_types, create_block = VARIANTS[style]
+    return DECK.format(style=style, nx=nx, nyc=nyc, temp=temp, seed=seed, bond_block=bond_block,
+                       fix_block=fix_block, bond_types=bond_types, create_block=create_block,
+                       dt=DT, steps=steps, warmup=warmup)
 
 TIMING_ROW = re.compile(r"^(\w+)\s*\|\s*([0-9.eE+-]+)?\s*\|\s*([0-9.eE+-]+)\s*\|\s*([0-9.eE+-]+)?\s*\|")
 
@@ -131,13 +164,11 @@ def parse_log(text):
 
 
 def run_style(style, args, workdir):
-    deck = DECK.format(style=style, nx=args.nx, nyc=args.ny_cells, temp=args.temp, seed=args.seed,
-                       bond_block=BOND[style], fix_block=FIX[style], dt=DT, steps=args.steps,
-                       warmup=args.warmup)
+    text = deck(style, args.nx, args.ny_cells, args.steps, args.warmup, args.temp, args.seed)
     path = os.path.join(workdir, f"in.{style}")
     log = os.path.join(workdir, f"log.{style}")
     with open(path, "w") as f:
-        f.write(deck)
+        f.write(text)
     cmd = [args.lmp, "-in", path, "-log", log, "-screen", "none"]
     env = dict(os.environ)
     env.setdefault("OMP_NUM_THREADS", "1")
@@ -187,11 +218,18 @@ def main(argv=None):
     p.add_argument("--json", metavar="FILE", help="write the results as JSON")
     p.add_argument("--markdown", metavar="FILE", help="write the table as markdown")
     p.add_argument("--keep", metavar="DIR", help="keep the decks and logs in DIR")
+    p.add_argument("--variants", default="mortar_wave_damped,mortar_two_types",
+                   help="extra mortar variants, comma-separated (default: "
+                        "mortar_wave_damped,mortar_two_types; '' for none)")
     args = p.parse_args(argv)
     args.ny_cells = (args.ny + 1) // 2  # hex cell = 2 rows
     if not os.path.exists(args.lmp):
         p.error(f"{args.lmp} not found (build it: cmake -S . -B build && cmake --build build)")
 
+    styles = ["harmonic", "mortar"] + [v for v in args.variants.split(",") if v]
+    for v in styles:
+        if v not in VARIANTS:
+            p.error(f"--variants: unknown variant {v!r} (known: {', '.join(VARIANTS)})")
     workdir = args.keep or tempfile.mkdtemp(prefix="bench_bonds.")
     os.makedirs(workdir, exist_ok=True)
     results = {}
@@ -199,7 +237,7 @@ def main(argv=None):
         # interleaved (h, m, h, m, ...) so that a change of machine load
         # hits both styles; the fastest Bond time of each counts
         for _ in range(max(1, args.repeat)):
-            for style in ("harmonic", "mortar"):
+            for style in styles:
                 r = run_style(style, args, workdir)
                 if style not in results or r["Bond"] < results[style]["Bond"]:
                     results[style] = r
@@ -211,13 +249,15 @@ def main(argv=None):
     ratio = m["ns_bond_step"] / h["ns_bond_step"]
     ok = ratio <= args.target
     rows = [("style", "ns/bond/step (Bond)", "Bond s", "Modify ns/bond/step", "loop ns/bond/step")]
-    for s in ("harmonic", "mortar"):
+    for s in styles:
         r = results[s]
         rows.append((s, f"{r['ns_bond_step']:.2f}", f"{r['Bond']:.3f}",
                      f"{r['ns_modify_per_bond_step']:.2f}", f"{r['ns_loop_per_bond_step']:.2f}"))
     head = (f"{h['atoms']} discs, {h['bonds']} bonds, {h['steps']} steps, {h['ranks']} rank(s), "
             f"repeat {args.repeat}")
     verdict = f"ratio mortar/harmonic = {ratio:.2f} (target <= {args.target}: {'OK' if ok else 'MISSED'})"
+    for s in styles[2:]:
+        verdict += f"; {s}/harmonic = {results[s]['ns_bond_step'] / h['ns_bond_step']:.2f}"
 
     width = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
     print(head)

@@ -62,9 +62,7 @@ MAXRSS = re.compile(r"Maximum resident set size \(kbytes\): (\d+)")
 
 
 def make_deck(style, nx, steps, warmup, contacts=False, remove_bonds=False, temp=1e-3, seed=84923):
-    text = bench_bonds.DECK.format(style=style, nx=nx, nyc=(nx + 1) // 2, temp=temp, seed=seed,
-                                   bond_block=bench_bonds.BOND[style], fix_block=bench_bonds.FIX[style],
-                                   dt=bench_bonds.DT, steps=steps, warmup=warmup)
+    text = bench_bonds.deck(style, nx, (nx + 1) // 2, steps, warmup, temp, seed)
     for needle in (NO_PAIR, TIMED_MARK):
         if needle not in text:
             raise RuntimeError(f"bench_bonds.DECK changed: no {needle!r}")

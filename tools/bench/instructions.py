@@ -7,10 +7,14 @@ reports the count of the bond force routine divided by bonds x steps.
 
     /usr/bin/python3 tools/bench/instructions.py [--nx 60 --ny 40 --steps 300]
     /usr/bin/python3 tools/bench/instructions.py --step --nx 40 --steps 200   # whole step
+
+valgrind 3.19 (Debian bookworm) cannot execute AVX-512: on a CPU with
+AVX-512 count a build made with -DMORTAR_ARCH=x86-64-v3 (AVX2), --lmp.
 """
 import argparse
 import os
 import re
+import signal
 import subprocess
 import sys
 import tempfile
@@ -21,17 +25,29 @@ import bench_bonds  # noqa: E402  (same deck, one definition)
 ROUTINE = {"harmonic": r"BondHarmonic::compute", "mortar": r"BondMortar::eval<"}
 
 
+def callgrind(arguments: list, workdir: str) -> None:
+    """Run valgrind's callgrind; explain the one failure users meet."""
+    proc = subprocess.run(["valgrind", "--tool=callgrind"] + arguments, cwd=workdir,
+                          stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    if proc.returncode == 0:
+        return
+    if proc.returncode == -signal.SIGILL or "unhandled instruction" in proc.stderr:
+        sys.exit("instructions.py: valgrind cannot run this build's instructions (valgrind 3.19 "
+                 "has no AVX-512, which MORTAR_ARCH=native uses on this CPU). Build a copy for "
+                 "AVX2 and pass it:\n  cmake -S . -B build-avx2 -DMORTAR_ARCH=x86-64-v3 && "
+                 "cmake --build build-avx2 -j2 --target lmp-mortar\n  "
+                 "tools/bench/instructions.py --lmp build-avx2/lmp-mortar")
+    sys.exit(f"instructions.py: valgrind failed (exit {proc.returncode}):\n{proc.stderr[-2000:]}")
+
+
 def instructions(style: str, args: argparse.Namespace, workdir: str) -> float:
-    deck = bench_bonds.DECK.format(style=style, nx=args.nx, nyc=args.ny, temp=0.01, seed=4928,
-                                   bond_block=bench_bonds.BOND[style], fix_block=bench_bonds.FIX[style],
-                                   dt=bench_bonds.DT, steps=args.steps, warmup=0)
+    deck = bench_bonds.deck(style, args.nx, args.ny, args.steps, 0, temp=0.01, seed=4928)
     path = os.path.join(workdir, f"in.{style}")
     with open(path, "w") as f:
         f.write(deck)
     out = os.path.join(workdir, f"callgrind.{style}")
-    subprocess.run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}", args.lmp,
-                    "-in", path, "-log", os.path.join(workdir, f"log.{style}"), "-screen", "none"],
-                   check=True, cwd=workdir, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    callgrind([f"--callgrind-out-file={out}", args.lmp, "-in", path,
+               "-log", os.path.join(workdir, f"log.{style}"), "-screen", "none"], workdir)
     report = subprocess.run(["callgrind_annotate", out], check=True, capture_output=True,
                             text=True).stdout
     total = 0
@@ -58,9 +74,8 @@ def step_instructions(variant: str, args: argparse.Namespace, workdir: str) -> f
         f.write(deck)
     out = os.path.join(workdir, f"callgrind.step_{variant}")
     log = os.path.join(workdir, f"log.step_{variant}")
-    subprocess.run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}",
-                    "--toggle-collect=*Verlet::run*", args.lmp, "-in", path, "-log", log, "-screen", "none"],
-                   check=True, cwd=workdir, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    callgrind([f"--callgrind-out-file={out}", "--toggle-collect=*Verlet::run*", args.lmp,
+               "-in", path, "-log", log, "-screen", "none"], workdir)
     report = subprocess.run(["callgrind_annotate", out], check=True, capture_output=True, text=True).stdout
     m = re.search(r"^\s*([0-9,]+)\s+(\(100.0%\)\s+)?PROGRAM TOTALS", report, re.M)
     total = int(m.group(1).replace(",", ""))
