@@ -45,7 +45,7 @@ ROOT = bench_bonds.ROOT
 # lattice sizes: nx = ny discs per row/rows, about 3 bonds per disc
 SIZES = {"10k": 58, "100k": 183, "1M": 578}
 SCALING_NX = 316  # 316 x 316 = ~100k particles (~300k bonds)
-BOND_STEPS = 3.0e7  # bond-steps per timed run (steps = this / bonds, at least MIN_STEPS)
+BOND_STEPS = 3.0e8  # bond-steps per timed run (1M: 300 steps; fewer are dominated by noise) (steps = this / bonds, at least MIN_STEPS)
 MIN_STEPS = 100
 
 # contacts between touching lattice neighbours (diameter 1 = spacing 1):
@@ -162,7 +162,7 @@ def linear_fit(xs, ys):
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--sizes", default="10k,100k,1M")
-    p.add_argument("--repeat", type=int, default=3, help="runs per variant, fastest counts (1M: 1)")
+    p.add_argument("--repeat", type=int, default=3, help="runs per variant, fastest counts")
     p.add_argument("--bond-steps", type=float, default=BOND_STEPS,
                    help="bond-steps per timed run (steps = this / bonds, at least 100)")
     p.add_argument("--scaling-steps", type=int, default=200, help="timed steps of the scaling runs")
@@ -194,7 +194,7 @@ def main():
                 continue
             nx = SIZES[size]
             steps = steps_for(nx, args.bond_steps)
-            rep = 1 if size == "1M" else args.repeat
+            rep = args.repeat
             variants = {}
             if "bonds" in parts:
                 for style in ("harmonic", "mortar"):
