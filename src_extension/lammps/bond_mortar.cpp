@@ -203,11 +203,28 @@ void BondMortar::rebuild_cache()
   tagint *tag = atom->tag;
   int **bond_type = atom->bond_type;
 
+  // Chunks whose bonds all have one type get its constants broadcast; in
+  // the others every bond reads its own from bond-ordered arrays (streamed
+  // loads instead of gathers by type).
+  chunk_type_.assign((nbondlist + chunk_size - 1) / chunk_size, 0);
+  bool any_mixed = false;
+  for (int chunk = 0, start = 0; start < nbondlist; chunk++, start += chunk_size) {
+    const int end = std::min(start + chunk_size, nbondlist);
+    int common = bondlist[start][2];
+    for (int n = start; n < end && common > 0; n++)
+      if (bondlist[n][2] != common) common = 0;
+    chunk_type_[chunk] = common;
+    if (common <= 0) any_mixed = true;
+  }
+
   r0_.assign(nbondlist, 0.0);
   us_.assign(nbondlist, 0.0);
   fraction_.assign(nbondlist, 0.5);
   history_of_.assign(nbondlist, nullptr);
-  const bool need_k = per_bond_springs || any_damping;
+  tension_.assign(any_mixed ? nbondlist : 0, 0.0);
+  cohesion_.assign(any_mixed ? nbondlist : 0, 0.0);
+  friction_.assign(any_mixed ? nbondlist : 0, 0.0);
+  const bool need_k = per_bond_springs || any_damping || any_mixed;
   kn_.assign(need_k ? nbondlist : 0, 0.0);
   ks_.assign(need_k ? nbondlist : 0, 0.0);
   cn_.assign(any_damping ? nbondlist : 0, 0.0);
@@ -239,6 +256,11 @@ void BondMortar::rebuild_cache()
     r0_[n] = h[FixMortar::R0];
     us_[n] = h[FixMortar::US];
     fraction_[n] = mortar::contact_fraction(radius[i], radius[j]);
+    if (any_mixed) {
+      tension_[n] = strength[type].tension;
+      cohesion_[n] = strength[type].cohesion;
+      friction_[n] = strength[type].friction;
+    }
     if (need_k) {
       const mortar::Springs k = springs_of(type, i, j, r0_[n]);
       kn_[n] = k.kn;
@@ -248,15 +270,6 @@ void BondMortar::rebuild_cache()
         cs_[n] = k.cs;
       }
     }
-  }
-  // Chunks whose bonds all have one type get its constants broadcast.
-  chunk_type_.assign((nbondlist + chunk_size - 1) / chunk_size, 0);
-  for (int chunk = 0, start = 0; start < nbondlist; chunk++, start += chunk_size) {
-    const int end = std::min(start + chunk_size, nbondlist);
-    int common = bondlist[start][2];
-    for (int n = start; n < end && common > 0; n++)
-      if (bondlist[n][2] != common) common = 0;
-    chunk_type_[chunk] = common;
   }
   cache_valid = true;
   cache_ncalls = neighbor->ncalls;
@@ -315,6 +328,7 @@ struct LawInput {
   const int *rows;    // bond list rows (i, j, type) of the chunk
   double *us;         // of the chunk, advanced in place
   const double *r0, *fraction, *kn_bond, *ks_bond, *cn_bond, *cs_bond;    // of the chunk
+  const double *tension_bond, *cohesion_bond, *friction_bond;    // of a mixed chunk
   const double *kn_type, *ks_type;
   const Strength *strength_type;
   double dt;
@@ -327,9 +341,13 @@ struct LawInput {
 template <bool DAMPED, bool EVFLAG>
 inline int evaluate_lane(LawChunk &out, int c, bool active, double dx, double dy, double dvx,
                          double dvy, double wi, double wj, double fraction, double r0, double &us,
-                         double kn, double ks, double cn, double cs, const Strength &strength,
-                         double dt)
+                         double kn, double ks, double cn, double cs, double tension,
+                         double cohesion, double friction, double dt)
 {
+  Strength strength;
+  strength.tension = tension;
+  strength.cohesion = cohesion;
+  strength.friction = friction;
   mortar::Kinematics q;
   q.dx = dx;
   q.dy = dy;
@@ -362,8 +380,9 @@ inline int evaluate_lane(LawChunk &out, int c, bool active, double dx, double dy
 
 // The law for `count` bonds, vectorised across bonds (gathers of the
 // atoms' state). UNIFORM: every active bond of the chunk has type
-// `uniform_type`, so its constants are broadcast rather than gathered.
-// Returns the union of the lanes' LawChunk::Flags.
+// `uniform_type`, whose constants are broadcast (springs per bond only
+// with PERBOND); otherwise every bond's constants come from the
+// bond-ordered arrays. Returns the union of the lanes' LawChunk::Flags.
 template <bool DAMPED, bool PERBOND, bool EVFLAG, bool UNIFORM>
 int law_pass(const LawInput &in, int count, int uniform_type, LawChunk &out)
 {
@@ -376,26 +395,25 @@ int law_pass(const LawInput &in, int count, int uniform_type, LawChunk &out)
   const double *__restrict fraction = in.fraction;
   const double *__restrict kn_bond = in.kn_bond, *__restrict ks_bond = in.ks_bond;
   const double *__restrict cn_bond = in.cn_bond, *__restrict cs_bond = in.cs_bond;
-  const double *__restrict kn_type = in.kn_type, *__restrict ks_type = in.ks_type;
-  const Strength *__restrict strength_type = in.strength_type;
-  const Strength uniform_strength = strength_type[uniform_type];
-  const double uniform_kn = kn_type[uniform_type], uniform_ks = ks_type[uniform_type];
+  const double *__restrict tension_bond = in.tension_bond;
+  const double *__restrict cohesion_bond = in.cohesion_bond;
+  const double *__restrict friction_bond = in.friction_bond;
+  const Strength uniform = in.strength_type[uniform_type];
+  const double uniform_kn = in.kn_type[uniform_type], uniform_ks = in.ks_type[uniform_type];
+  constexpr bool springs_per_bond = PERBOND || !UNIFORM;
   const double dt = in.dt;
   int flags = 0;
 
 #pragma omp simd reduction(| : flags)
   for (int c = 0; c < count; c++) {
-    const int listed_type = rows[3 * c + 2];
-    const int type = UNIFORM ? uniform_type : (listed_type > 0 ? listed_type : 0);
     const int i3 = 3 * rows[3 * c], j3 = 3 * rows[3 * c + 1];
-    const double kn_c = PERBOND ? kn_bond[c] : (UNIFORM ? uniform_kn : kn_type[type]);
-    const double ks_c = PERBOND ? ks_bond[c] : (UNIFORM ? uniform_ks : ks_type[type]);
-    const double cn_c = DAMPED ? cn_bond[c] : 0.0;
-    const double cs_c = DAMPED ? cs_bond[c] : 0.0;
     flags |= evaluate_lane<DAMPED, EVFLAG>(
-        out, c, listed_type > 0, x[j3] - x[i3], x[j3 + 1] - x[i3 + 1], v[j3] - v[i3],
-        v[j3 + 1] - v[i3 + 1], omega[i3 + 2], omega[j3 + 2], fraction[c], r0[c], us[c], kn_c,
-        ks_c, cn_c, cs_c, UNIFORM ? uniform_strength : strength_type[type], dt);
+        out, c, rows[3 * c + 2] > 0, x[j3] - x[i3], x[j3 + 1] - x[i3 + 1], v[j3] - v[i3],
+        v[j3 + 1] - v[i3 + 1], omega[i3 + 2], omega[j3 + 2], fraction[c], r0[c], us[c],
+        springs_per_bond ? kn_bond[c] : uniform_kn, springs_per_bond ? ks_bond[c] : uniform_ks,
+        DAMPED ? cn_bond[c] : 0.0, DAMPED ? cs_bond[c] : 0.0,
+        UNIFORM ? uniform.tension : tension_bond[c], UNIFORM ? uniform.cohesion : cohesion_bond[c],
+        UNIFORM ? uniform.friction : friction_bond[c], dt);
   }
   return flags;
 }
@@ -434,9 +452,14 @@ template <bool DAMPED, bool PERBOND, bool EVFLAG> void BondMortar::eval()
     in.us = us_.data() + start;
     in.r0 = r0_.data() + start;
     in.fraction = fraction_.data() + start;
-    if (PERBOND) {
+    if (!kn_.empty()) {
       in.kn_bond = kn_.data() + start;
       in.ks_bond = ks_.data() + start;
+    }
+    if (!tension_.empty()) {
+      in.tension_bond = tension_.data() + start;
+      in.cohesion_bond = cohesion_.data() + start;
+      in.friction_bond = friction_.data() + start;
     }
     if (DAMPED) {
       in.cn_bond = cn_.data() + start;
@@ -663,7 +686,8 @@ double BondMortar::single(int type, double rsq, int i, int j, double &fforce)
 double BondMortar::memory_usage()
 {
   const double per_bond = r0_.capacity() + us_.capacity() + fraction_.capacity() +
-                         0.5 * chunk_type_.capacity() +
+                         0.5 * chunk_type_.capacity() + tension_.capacity() +
+                         cohesion_.capacity() + friction_.capacity() +
                          kn_.capacity() + ks_.capacity() + cn_.capacity() + cs_.capacity() +
                          history_of_.capacity();
   return Bond::memory_usage() + per_bond * sizeof(double);

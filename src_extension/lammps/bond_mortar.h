@@ -60,6 +60,7 @@ class BondMortar : public Bond {
   // atoms' history (sync_history) before anything reads or moves it.
   std::vector<double> r0_, us_, fraction_;   // hot: every step
   std::vector<double> kn_, ks_, cn_, cs_;     // per bond only when needed
+  std::vector<double> tension_, cohesion_, friction_;    // per bond if types mix in a chunk
   std::vector<double *> history_of_;         // cold: write-back targets
   std::vector<int> chunk_type_;              // per chunk: its one bond type, or 0
   bool per_bond_springs;                     // some type uses vp/vs
