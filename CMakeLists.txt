@@ -22,6 +22,12 @@ endif()
 add_library(mortar_law INTERFACE)
 target_include_directories(mortar_law INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src_extension/law)
 
+# Engine-independent bookkeeping both adapters share (breaks: records, log;
+# header only, needs MPI).
+add_library(mortar_shared INTERFACE)
+target_include_directories(mortar_shared INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src_extension/shared)
+target_link_libraries(mortar_shared INTERFACE MPI::MPI_CXX)
+
 # LAMMPS adapter: libmortar + the lmp-mortar driver.
 add_library(mortar SHARED
   src_extension/lammps/bond_mortar.cpp
@@ -30,7 +36,7 @@ add_library(mortar SHARED
   src_extension/lammps/mortar_register.cpp)
 target_include_directories(mortar PUBLIC ${LAMMPS_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/src_extension/lammps)
 target_compile_definitions(mortar PUBLIC LAMMPS_SMALLBIG)
-target_link_libraries(mortar PUBLIC mortar_law ${LAMMPS_LIBRARY} MPI::MPI_CXX)
+target_link_libraries(mortar PUBLIC mortar_law mortar_shared ${LAMMPS_LIBRARY} MPI::MPI_CXX)
 # -fno-math-errno: sqrt need not set errno, so it stays one instruction.
 # -fno-trapping-math: lets the compiler evaluate both sides of a select
 # (branch-free failure test), which the bond loop needs to vectorise.

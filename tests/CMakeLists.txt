@@ -4,6 +4,11 @@ add_executable(test_mortar_law unit/test_mortar_law.cpp)
 target_link_libraries(test_mortar_law PRIVATE mortar_law GTest::gtest_main)
 include(GoogleTest)
 gtest_discover_tests(test_mortar_law)
+# The break bookkeeping both adapters share (needs MPI, one rank).
+add_executable(test_mortar_breaks unit/test_mortar_breaks.cpp)
+target_link_libraries(test_mortar_breaks PRIVATE mortar_shared GTest::gtest)
+gtest_discover_tests(test_mortar_breaks PROPERTIES ENVIRONMENT
+                     "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 
 # LAMMPS and Python tests: pytest on Debian's python (it has python3-lammps),
 # one ctest entry per test file so that ctest -j spreads them.

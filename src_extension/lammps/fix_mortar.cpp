@@ -23,7 +23,7 @@
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
-static constexpr int BREAK_COLUMNS = 9;
+static constexpr int BREAK_COLUMNS = mortar::kBreakColumns;
 
 FixMortar::FixMortar(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), history_stale(false), history_(nullptr), width(0), dtcheck(DtCheck::warn), log_file(nullptr),
@@ -103,7 +103,7 @@ FixMortar::FixMortar(LAMMPS *lmp, int narg, char **arg) :
     if (!log_file)
       error->one(FLERR, "fix {} mortar: cannot open breakage log '{}': {}", id, log_path,
                  utils::getsyserror());
-    if (!append) fputs("# step id1 id2 x y mode fn fs type\n", log_file);
+    if (!append) fputs(mortar::kBreakLogHeader, log_file);
   }
 }
 
@@ -289,56 +289,16 @@ void FixMortar::record_break(int i, int j, int slot, int type, int mode, double 
 
 void FixMortar::process_breaks()
 {
-  bigint mine[2] = {0, 0}, all[2] = {0, 0};
-  for (const BreakRecord &b : pending) mine[b.mode == 1 ? 0 : 1]++;
-  MPI_Allreduce(mine, all, 2, MPI_LMP_BIGINT, MPI_SUM, world);
+  long long all[2];
+  mortar::count_modes(pending, world, all);
   if (all[0] + all[1] == 0) return;
 
   atom->nbonds -= all[0] + all[1];
   broken_tension += all[0];
   broken_shear += all[1];
-  if (!log_path.empty()) write_log(pending);
+  if (!log_path.empty()) mortar::write_break_log(log_file, pending, world);
   if (breaks_every > 0) window.insert(window.end(), pending.begin(), pending.end());
   pending.clear();
-}
-
-void FixMortar::write_log(const std::vector<BreakRecord> &records)
-{
-  std::vector<double> packed;
-  packed.reserve(records.size() * BREAK_COLUMNS);
-  for (const BreakRecord &b : records) {
-    const double row[BREAK_COLUMNS] = {(double) b.step, (double) b.id1, (double) b.id2, b.x, b.y,
-                                       (double) b.mode, b.fn, b.fs, (double) b.type};
-    packed.insert(packed.end(), row, row + BREAK_COLUMNS);
-  }
-  int count = static_cast<int>(packed.size());
-  std::vector<int> counts(comm->nprocs), offsets(comm->nprocs, 0);
-  MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, world);
-  std::vector<double> gathered;
-  if (comm->me == 0) {
-    for (int p = 1; p < comm->nprocs; p++) offsets[p] = offsets[p - 1] + counts[p - 1];
-    gathered.resize(offsets.back() + counts.back());
-  }
-  MPI_Gatherv(packed.data(), count, MPI_DOUBLE, gathered.data(), counts.data(), offsets.data(),
-              MPI_DOUBLE, 0, world);
-  if (comm->me != 0 || !log_file) return;
-
-  // Sorted by atom IDs, so that the file does not depend on the rank count.
-  const int nrows = static_cast<int>(gathered.size()) / BREAK_COLUMNS;
-  std::vector<int> order(nrows);
-  for (int r = 0; r < nrows; r++) order[r] = r;
-  auto row = [&](int r) { return &gathered[r * BREAK_COLUMNS]; };
-  std::sort(order.begin(), order.end(), [&](int a, int b) {
-    const double *ra = row(a), *rb = row(b);
-    return std::lexicographical_compare(ra, ra + 3, rb, rb + 3);
-  });
-  for (int r : order) {
-    const double *v = row(r);
-    fmt::print(log_file, "{} {} {} {:.10g} {:.10g} {} {:.10g} {:.10g} {}\n", (bigint) v[0],
-               (tagint) v[1], (tagint) v[2], v[3], v[4], v[5] == 1.0 ? "tension" : "shear", v[6],
-               v[7], (int) v[8]);
-  }
-  fflush(log_file);
 }
 
 void FixMortar::refresh_local_array()
@@ -349,19 +309,7 @@ void FixMortar::refresh_local_array()
     memory->destroy(local_rows);
     memory->create(local_rows, max_local_rows, BREAK_COLUMNS, "mortar:local_rows");
   }
-  for (int r = 0; r < n; r++) {
-    const BreakRecord &b = window[r];
-    double *v = local_rows[r];
-    v[0] = b.step;
-    v[1] = b.id1;
-    v[2] = b.id2;
-    v[3] = b.x;
-    v[4] = b.y;
-    v[5] = b.mode;
-    v[6] = b.fn;
-    v[7] = b.fs;
-    v[8] = b.type;
-  }
+  for (int r = 0; r < n; r++) mortar::to_row(window[r], local_rows[r]);
   array_local = local_rows;
   size_local_rows = n;
   window.clear();

@@ -12,6 +12,7 @@ FixStyle(mortar,FixMortar);
 #define LMP_FIX_MORTAR_H
 
 #include "fix.h"
+#include "mortar_breaks.h"
 
 #include <cstdio>
 #include <string>
@@ -83,14 +84,7 @@ class FixMortar : public Fix {
   bool compact_pending;    // a bond of this rank broke since the last compaction
   void remove_broken_bonds();
 
-  struct BreakRecord {
-    bigint step;
-    tagint id1, id2;
-    double x, y;
-    int mode;
-    double fn, fs;
-    int type;
-  };
+  using BreakRecord = mortar::BreakRecord;
   std::vector<BreakRecord> pending;    // this rank's breaks not yet processed
   std::vector<BreakRecord> window;     // breaks since the last local-array refresh
   bigint broken_tension, broken_shear;
@@ -104,7 +98,6 @@ class FixMortar : public Fix {
   double dtcrit_value;
 
   void process_breaks();
-  void write_log(const std::vector<BreakRecord> &);
   void refresh_local_array();
   void check_timestep();
   bigint count_intact() const;

@@ -35,7 +35,7 @@ add_library(mortar_liggghts STATIC
 target_include_directories(mortar_liggghts PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(mortar_liggghts SYSTEM PUBLIC ${LIGGGHTS_INCLUDE_DIR})
 target_compile_definitions(mortar_liggghts PUBLIC LAMMPS_SMALLBIG)
-target_link_libraries(mortar_liggghts PUBLIC mortar_law ${LIGGGHTS_LIBRARY} MPI::MPI_CXX)
+target_link_libraries(mortar_liggghts PUBLIC mortar_law mortar_shared ${LIGGGHTS_LIBRARY} MPI::MPI_CXX)
 set_target_properties(mortar_liggghts PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # -fno-math-errno as for the LAMMPS adapter: results unchanged (no fast-math).
 target_compile_options(mortar_liggghts PRIVATE -Wall -Wextra -Wno-unused-parameter -fno-math-errno)

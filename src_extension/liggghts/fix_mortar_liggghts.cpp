@@ -29,7 +29,7 @@ using namespace FixConst;
 
 namespace mortar_liggghts {
 
-static const int BREAK_COLUMNS = 9;
+static const int BREAK_COLUMNS = mortar::kBreakColumns;
 
 static std::string format(const char *fmt, ...)
 {
@@ -143,7 +143,7 @@ FixMortar::FixMortar(LAMMPS *lmp, int narg, char **arg) :
     if (!log_file)
       fail_one(format("fix %s mortar: cannot open breakage log '%s': %s", id, log_path.c_str(),
                       strerror(errno)));
-    if (!append) fputs("# step id1 id2 x y mode fn fs type\n", log_file);
+    if (!append) fputs(mortar::kBreakLogHeader, log_file);
   }
 }
 
@@ -750,54 +750,14 @@ void FixMortar::check_finite()
 
 void FixMortar::process_breaks()
 {
-  bigint mine[2] = {0, 0}, all[2] = {0, 0};
-  for (size_t k = 0; k < pending.size(); k++) mine[pending[k].mode == 1 ? 0 : 1]++;
-  MPI_Allreduce(mine, all, 2, MPI_LMP_BIGINT, MPI_SUM, world);
+  long long all[2];
+  mortar::count_modes(pending, world, all);
   if (all[0] + all[1] == 0) return;
   broken_tension += all[0];
   broken_shear += all[1];
-  if (!log_path.empty()) write_log(pending);
+  if (!log_path.empty()) mortar::write_break_log(log_file, pending, world);
   if (breaks_every > 0) window.insert(window.end(), pending.begin(), pending.end());
   pending.clear();
-}
-
-void FixMortar::write_log(const std::vector<BreakRecord> &records)
-{
-  std::vector<double> packed;
-  packed.reserve(records.size() * BREAK_COLUMNS);
-  for (size_t k = 0; k < records.size(); k++) {
-    const BreakRecord &b = records[k];
-    const double row[BREAK_COLUMNS] = {(double) b.step, (double) b.id1, (double) b.id2, b.x, b.y,
-                                       (double) b.mode, b.fn, b.fs, (double) b.type};
-    packed.insert(packed.end(), row, row + BREAK_COLUMNS);
-  }
-  int count = static_cast<int>(packed.size());
-  std::vector<int> counts(comm->nprocs), offsets(comm->nprocs, 0);
-  MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, world);
-  std::vector<double> gathered(1);
-  if (comm->me == 0) {
-    for (int p = 1; p < comm->nprocs; p++) offsets[p] = offsets[p - 1] + counts[p - 1];
-    gathered.resize(std::max(1, offsets.back() + counts.back()));
-  }
-  MPI_Gatherv(packed.data(), count, MPI_DOUBLE, gathered.data(), counts.data(), offsets.data(),
-              MPI_DOUBLE, 0, world);
-  if (comm->me != 0 || !log_file) return;
-
-  // sorted by atom IDs, so that the file does not depend on the rank count
-  const int nrows = (offsets.back() + counts.back()) / BREAK_COLUMNS;
-  std::vector<int> order(nrows);
-  for (int r = 0; r < nrows; r++) order[r] = r;
-  const double *base = gathered.data();
-  std::sort(order.begin(), order.end(), [base](int a, int b) {
-    const double *ra = base + a * BREAK_COLUMNS, *rb = base + b * BREAK_COLUMNS;
-    return std::lexicographical_compare(ra, ra + 3, rb, rb + 3);
-  });
-  for (int k = 0; k < nrows; k++) {
-    const double *v = base + order[k] * BREAK_COLUMNS;
-    fprintf(log_file, "%lld %d %d %.10g %.10g %s %.10g %.10g %d\n", (long long) v[0], (int) v[1],
-            (int) v[2], v[3], v[4], v[5] == 1.0 ? "tension" : "shear", v[6], v[7], (int) v[8]);
-  }
-  fflush(log_file);
 }
 
 void FixMortar::refresh_local_array()
@@ -808,19 +768,7 @@ void FixMortar::refresh_local_array()
     memory->destroy(local_rows);
     memory->create(local_rows, max_local_rows, BREAK_COLUMNS, "mortar:local_rows");
   }
-  for (int r = 0; r < n; r++) {
-    const BreakRecord &b = window[r];
-    double *v = local_rows[r];
-    v[0] = b.step;
-    v[1] = b.id1;
-    v[2] = b.id2;
-    v[3] = b.x;
-    v[4] = b.y;
-    v[5] = b.mode;
-    v[6] = b.fn;
-    v[7] = b.fs;
-    v[8] = b.type;
-  }
+  for (int r = 0; r < n; r++) mortar::to_row(window[r], local_rows[r]);
   array_local = local_rows;
   size_local_rows = n;
   window.clear();

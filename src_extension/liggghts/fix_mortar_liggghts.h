@@ -21,6 +21,7 @@
 #define MORTAR_FIX_MORTAR_LIGGGHTS_H
 
 #include "fix.h"
+#include "mortar_breaks.h"
 #include "mortar_law.h"
 
 #include <cstdio>
@@ -121,14 +122,7 @@ class FixMortar : public LAMMPS_NS::Fix {
   int breaks_every, bonds_every;
   int check_every;             // steps between checks for non-finite atom state (0 = off)
 
-  struct BreakRecord {
-    bigint step;
-    int id1, id2;
-    double x, y;
-    int mode;
-    double fn, fs;
-    int type;
-  };
+  using BreakRecord = mortar::BreakRecord;
   std::vector<BreakRecord> pending;
   std::vector<BreakRecord> window;
   bigint broken_tension, broken_shear;
@@ -147,7 +141,6 @@ class FixMortar : public LAMMPS_NS::Fix {
   void compute_bonds(bool setup_call, int vflag);
   template <bool DAMPED> void eval_bonds(double dt, int vflag);
   void process_breaks();
-  void write_log(const std::vector<BreakRecord> &);
   void refresh_local_array();
   void check_timestep();
   void check_finite();
