@@ -101,29 +101,33 @@ def _tail(text, n=40):
 
 
 def run_lammps(deck, workdir, np_=1, files=None, name="in.deck", check=True, timeout=300,
-               variables=None, binary=None, logname="log.lammps"):
-    """Write `deck` (and `files`: {name: text}) into workdir, run LAMMPS.
+               variables=None, binary=None, logname="log.lammps", input_path=None):
+    """Write `deck` (and `files`: {name: text}) into workdir, run LAMMPS
+    (or `binary`, e.g. liggghts-mortar, which takes the same command line).
 
-    np_ > 1 runs under `mpirun --oversubscribe -np np_`. With check=True a
-    LAMMPS ERROR or a non-zero exit raises LammpsError; with check=False the
-    Run is returned anyway (see Run.returncode, error_message(run.stdout)).
+    input_path runs an existing deck instead of `deck`. np_ > 1 runs under
+    `mpirun --oversubscribe -np np_`. With check=True an ERROR or a non-zero
+    exit raises LammpsError; with check=False the Run is returned anyway (see
+    Run.returncode, error_message(run.stdout)).
     """
     workdir = Path(workdir)
     workdir.mkdir(parents=True, exist_ok=True)
     for fname, text in (files or {}).items():
         (workdir / fname).write_text(text)
-    (workdir / name).write_text(deck)
-    exe = str(binary or LMP)
-    if binary is None and not LMP.exists():
-        raise FileNotFoundError(f"lmp-mortar not found at {LMP} (build the project first)")
-    cmd = [exe, "-in", name, "-log", logname, "-nocite"]
+    if input_path is None:
+        (workdir / name).write_text(deck)
+    exe = Path(binary or LMP)
+    if not exe.exists():
+        raise FileNotFoundError(f"{exe} not found (build the project first)")
+    cmd = [str(exe), "-in", str(input_path or name), "-log", logname, "-nocite"]
     for k, v in (variables or {}).items():
         cmd += ["-var", str(k), str(v)]
     if np_ > 1:
         cmd = ["mpirun", "--oversubscribe", "-np", str(np_)] + cmd
     env = dict(os.environ)
     env.update(MPI_ENV)
-    proc = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=timeout, env=env)
+    proc = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, errors="replace",
+                          timeout=timeout, env=env)
     run = Run(workdir, proc.stdout, proc.stderr, proc.returncode, logname)
     if check:
         msg = error_message(proc.stdout) or error_message(run.log) or error_message(proc.stderr)
@@ -156,10 +160,17 @@ def _is_number(tok):
 
 
 def parse_thermo(text):
-    """Thermo blocks of a LAMMPS log: list (one per run) of {column: array}.
+    """Thermo blocks of a LAMMPS log: list (one per run) of {column: array}."""
+    return [{h: arr[:, k] for k, h in enumerate(header)} for header, arr in thermo_tables(text)]
+
+
+def thermo_tables(text):
+    """Thermo blocks as (header words, 2D array) pairs, one per run.
 
     A block starts at a header line beginning with 'Step' and ends at
-    'Loop time of'; non-numeric lines (warnings) inside are skipped."""
+    'Loop time of'; non-numeric lines (warnings) inside are skipped. Use
+    the arrays by position where header words can repeat (LIGGGHTS drops
+    the v_/c_/f_ prefixes)."""
     blocks = []
     lines = text.splitlines()
     i = 0
@@ -174,8 +185,7 @@ def parse_thermo(text):
                 if len(toks) == len(header) and all(_is_number(t) for t in toks):
                     rows.append([float(t) for t in toks])
                 i += 1
-            arr = np.array(rows, dtype=float).reshape(-1, len(header))
-            blocks.append({h: arr[:, k] for k, h in enumerate(header)})
+            blocks.append((header, np.array(rows, dtype=float).reshape(-1, len(header))))
         i += 1
     return blocks
 

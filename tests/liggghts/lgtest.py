@@ -13,174 +13,51 @@ create_bonds) and as a LIGGGHTS deck (pair gran model hooke/stiffness
 tangential history, fix wall/gran ... primitive, fix mortar + fix_modify),
 with the constants mapped to the same physics (docs/liggghts.md).
 """
-import math
 import os
-import re
-import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(os.environ.get("MORTAR_ROOT", Path(__file__).resolve().parents[2]))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "lammps"))
+import mortar_testlib as mt  # noqa: E402  (run, parse and error helpers, one copy)
+
+ROOT = mt.ROOT
 LIG = Path(os.environ.get("MORTAR_LIGGGHTS", ROOT / "build" / "liggghts-mortar"))
-LMP = Path(os.environ.get("MORTAR_LMP", ROOT / "build" / "lmp-mortar"))
+LMP = mt.LMP
 
-MPI_ENV = {
-    "OMPI_ALLOW_RUN_AS_ROOT": "1",
-    "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1",
-    "OMPI_MCA_rmaps_base_oversubscribe": "1",
-    "OMP_NUM_THREADS": "1",
-}
-
-
-class EngineError(RuntimeError):
-    """The engine stopped with an ERROR (or crashed); `message` is the ERROR line."""
-
-    def __init__(self, message, tail, returncode):
-        self.message = message
-        self.tail = tail
-        self.returncode = returncode
-        super().__init__(f"{message}\n(rc={returncode}) tail of output:\n{tail}")
-
-
-def error_message(text):
-    for line in text.splitlines():
-        s = line.strip()
-        if s.startswith("ERROR"):
-            return s
-    return None
-
-
-def _tail(text, n=40):
-    return "\n".join(text.splitlines()[-n:])
-
-
-class Run:
-    def __init__(self, workdir, stdout, stderr, returncode, logname):
-        self.dir = Path(workdir)
-        self.stdout = stdout
-        self.stderr = stderr
-        self.returncode = returncode
-        p = self.dir / logname
-        self.log = p.read_text(errors="replace") if p.exists() else ""
-        self.blocks = parse_thermo(self.log or stdout)
-
-    def text(self):
-        return self.stdout + "\n" + self.log + "\n" + self.stderr
-
-    def path(self, name):
-        return self.dir / name
+EngineError = mt.LammpsError
+parse_breaklog = mt.parse_breaklog
+rel = mt.rel
 
 
 def run(engine, deck, workdir, np_=1, files=None, name="in.deck", check=True, timeout=600,
         variables=None, logname="log.txt", input_path=None):
     """Run `deck` (text, written to workdir/name) or `input_path` (an existing
-    deck) with engine 'liggghts' or 'lammps' in workdir; mpirun for np_ > 1."""
-    workdir = Path(workdir)
-    workdir.mkdir(parents=True, exist_ok=True)
-    for fname, text in (files or {}).items():
-        (workdir / fname).write_text(text)
-    if input_path is None:
-        (workdir / name).write_text(deck)
-        input_arg = name
-    else:
-        input_arg = str(input_path)
-    exe = LIG if engine == "liggghts" else LMP
-    if not exe.exists():
-        raise FileNotFoundError(f"{exe} not found (build the project first)")
-    cmd = [str(exe), "-in", input_arg, "-log", logname]
-    if engine == "lammps":
-        cmd.append("-nocite")
-    for k, v in (variables or {}).items():
-        cmd += ["-var", str(k), str(v)]
-    if np_ > 1:
-        cmd = ["mpirun", "--oversubscribe", "-np", str(np_)] + cmd
-    env = dict(os.environ)
-    env.update(MPI_ENV)
-    proc = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, errors="replace",
-                          timeout=timeout,
-                          env=env)
-    r = Run(workdir, proc.stdout, proc.stderr, proc.returncode, logname)
-    if check:
-        msg = error_message(proc.stdout) or error_message(r.log) or error_message(proc.stderr)
-        if msg or proc.returncode != 0:
-            raise EngineError(msg or f"{engine} exited with code {proc.returncode}",
-                              _tail((r.log or proc.stdout) + "\n--- stderr ---\n" + proc.stderr),
-                              proc.returncode)
+    deck) with engine 'liggghts' or 'lammps' in workdir; mpirun for np_ > 1.
+    The result also has `blocks`: the thermo blocks as 2D arrays, columns in
+    thermo_style order."""
+    r = mt.run_lammps(deck, workdir, np_=np_, files=files, name=name, check=check,
+                      timeout=timeout, variables=variables, logname=logname,
+                      binary=LIG if engine == "liggghts" else LMP, input_path=input_path)
+    r.blocks = [arr for _, arr in mt.thermo_tables(r.log or r.stdout)]
     return r
 
 
 def expect_error(engine, deck, workdir, np_=1, files=None, timeout=120):
     """Run a deck that must stop with an ERROR; return the ERROR line."""
     r = run(engine, deck, workdir, np_=np_, files=files, check=False, timeout=timeout)
-    msg = error_message(r.text())
+    text = r.stdout + "\n" + r.log + "\n" + r.stderr
+    msg = mt.error_message(text)
     if msg is None:
         raise AssertionError(f"deck did not stop with an ERROR (rc={r.returncode}); tail:\n"
-                             f"{_tail(r.text())}")
+                             f"{mt._tail(text)}")
     return msg
-
-
-# ---------------------------------------------------------------------------
-# parsing
-
-_NUM = re.compile(r"^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^[-+]?(inf|nan)$", re.I)
-
-
-def _is_number(tok):
-    return bool(_NUM.match(tok))
-
-
-def parse_thermo(text):
-    """Thermo blocks: list (one per run) of 2D arrays, columns in thermo_style
-    order (LIGGGHTS drops the v_/f_/c_ prefixes from its headers, so the
-    columns are addressed by position)."""
-    blocks = []
-    lines = text.splitlines()
-    i = 0
-    while i < len(lines):
-        words = lines[i].split()
-        if words and words[0] == "Step" and not any(_is_number(w) for w in words):
-            ncol = len(words)
-            rows = []
-            i += 1
-            while i < len(lines) and not lines[i].startswith("Loop time of"):
-                toks = lines[i].split()
-                if len(toks) == ncol and all(_is_number(t) for t in toks):
-                    rows.append([float(t) for t in toks])
-                i += 1
-            blocks.append(np.array(rows, dtype=float).reshape(-1, ncol))
-        i += 1
-    return blocks
 
 
 def parse_dump(path):
     """Dump custom/local file: list of (step, columns, 2D array)."""
-    snaps = []
-    lines = Path(path).read_text().splitlines()
-    i = 0
-    while i < len(lines):
-        if lines[i].startswith("ITEM: TIMESTEP"):
-            step = int(lines[i + 1].split()[0])
-            n = 0
-            i += 2
-            cols, data = [], np.zeros((0, 0))
-            while i < len(lines) and not lines[i].startswith("ITEM: TIMESTEP"):
-                ln = lines[i]
-                if ln.startswith("ITEM: NUMBER OF"):
-                    n = int(lines[i + 1])
-                    i += 2
-                    continue
-                if ln.startswith("ITEM: ATOMS") or ln.startswith("ITEM: ENTRIES"):
-                    cols = ln.split()[2:]
-                    rows = [[float(v) for v in lines[i + 1 + k].split()] for k in range(n)]
-                    data = np.array(rows, dtype=float).reshape(n, len(cols))
-                    i += 1 + n
-                    continue
-                i += 1
-            snaps.append((step, cols, data))
-            continue
-        i += 1
-    return snaps
+    return [(s["step"], s["columns"], s["data"]) for s in mt.parse_dump(path)]
 
 
 def dump_frames(path, key="id"):
@@ -196,19 +73,6 @@ def dump_frames(path, key="id"):
             d = {c: v[order] for c, v in d.items()}
         out[step] = d
     return out
-
-
-def parse_breaklog(path):
-    recs = []
-    for line in Path(path).read_text().splitlines():
-        s = line.strip()
-        if not s or s.startswith("#"):
-            continue
-        t = s.split()
-        recs.append(dict(step=int(t[0]), id1=int(t[1]), id2=int(t[2]), x=float(t[3]),
-                         y=float(t[4]), mode=t[5], fn=float(t[6]), fs=float(t[7]),
-                         type=int(t[8])))
-    return recs
 
 
 # ---------------------------------------------------------------------------
@@ -365,13 +229,5 @@ def liggghts_deck(scene, run_text, dump_every=None, dump_cols="id x y vx vy omeg
 
 
 def hex_patch(nx, ny, spacing, origin=(0.0, 0.0)):
-    pts = []
-    for j in range(ny):
-        for i in range(nx):
-            pts.append((origin[0] + spacing * (i + 0.5 * (j % 2)),
-                        origin[1] + spacing * j * math.sqrt(3.0) / 2.0))
-    return pts
-
-
-def rel(a, b):
-    return abs(a - b) / abs(b)
+    """Hexagonal patch as a list of (x, y) floats (mortar_testlib.hex_lattice)."""
+    return [(float(x), float(y)) for x, y in mt.hex_lattice(nx, ny, spacing, origin)]
