@@ -418,13 +418,42 @@ int law_pass(const LawInput &in, int count, int uniform_type, LawChunk &out)
   return flags;
 }
 
+// Second pass: the chunk's forces and torques onto the atoms, in bond
+// order. Owner atoms come in runs (the list is ordered by owner): their
+// force and torque are summed in registers over the run.
+void add_forces(const int *rows, int count, const LawChunk &out, double *__restrict f,
+                double *__restrict torque)
+{
+  int owner3 = 3 * rows[0];
+  double fxi = 0.0, fyi = 0.0, tzi = 0.0;
+  for (int c = 0; c < count; c++) {
+    const int i3 = 3 * rows[3 * c], j3 = 3 * rows[3 * c + 1];
+    if (i3 != owner3) {
+      f[owner3] += fxi;
+      f[owner3 + 1] += fyi;
+      torque[owner3 + 2] += tzi;
+      owner3 = i3;
+      fxi = fyi = tzi = 0.0;
+    }
+    fxi += out.fx[c];
+    fyi += out.fy[c];
+    tzi += out.ti[c];
+    f[j3] -= out.fx[c];
+    f[j3 + 1] -= out.fy[c];
+    torque[j3 + 2] += out.tj[c];
+  }
+  f[owner3] += fxi;
+  f[owner3 + 1] += fyi;
+  torque[owner3 + 2] += tzi;
+}
+
 }    // namespace
 
 template <bool DAMPED, bool PERBOND, bool EVFLAG> void BondMortar::eval()
 {
-  double *__restrict f = atom->f[0];
-  double *__restrict torque = atom->torque[0];
-  const double *__restrict x = atom->x[0];
+  double *f = atom->f[0];
+  double *torque = atom->torque[0];
+  const double *x = atom->x[0];
   int *bondlist = neighbor->nbondlist ? neighbor->bondlist[0] : nullptr;    // rows of 3
   const int nbondlist = neighbor->nbondlist;
   const int nlocal = atom->nlocal;
@@ -469,36 +498,17 @@ template <bool DAMPED, bool PERBOND, bool EVFLAG> void BondMortar::eval()
     const int flags = uniform_type > 0
         ? law_pass<DAMPED, PERBOND, EVFLAG, true>(in, count, uniform_type, out)
         : law_pass<DAMPED, PERBOND, EVFLAG, false>(in, count, 0, out);
-    const double *fx = out.fx, *fy = out.fy, *ti = out.ti, *tj = out.tj, *energy = out.energy;
-
-    if (flags & LawChunk::nonfinite) report_nonfinite_in(start, count, fx, fy);
+    if (flags & LawChunk::nonfinite) report_nonfinite_in(start, count, out.fx, out.fy);
     if (flags & LawChunk::broken) break_bonds(start, count, out.failure, out.fn_el, out.fs_el);
 
-    // Owner atoms come in runs (the list is ordered by owner): their force
-    // and torque are summed in registers over the run.
-    int owner3 = 3 * rows[0];
-    double fxi = 0.0, fyi = 0.0, tzi = 0.0;
-    for (int c = 0; c < count; c++) {
-      const int i3 = 3 * rows[3 * c], j3 = 3 * rows[3 * c + 1];
-      if (i3 != owner3) {
-        f[owner3] += fxi;
-        f[owner3 + 1] += fyi;
-        torque[owner3 + 2] += tzi;
-        owner3 = i3;
-        fxi = fyi = tzi = 0.0;
+    add_forces(rows, count, out, f, torque);
+    if (EVFLAG)
+      for (int c = 0; c < count; c++) {
+        if (rows[3 * c + 2] <= 0) continue;
+        const int i3 = 3 * rows[3 * c], j3 = 3 * rows[3 * c + 1];
+        tally(i3 / 3, j3 / 3, nlocal, out.energy[c], out.fx[c], out.fy[c], x[i3] - x[j3],
+              x[i3 + 1] - x[j3 + 1]);
       }
-      fxi += fx[c];
-      fyi += fy[c];
-      tzi += ti[c];
-      f[j3] -= fx[c];
-      f[j3 + 1] -= fy[c];
-      torque[j3 + 2] += tj[c];
-      if (EVFLAG && rows[3 * c + 2] > 0)
-        tally(i3 / 3, j3 / 3, nlocal, energy[c], fx[c], fy[c], x[i3] - x[j3], x[i3 + 1] - x[j3 + 1]);
-    }
-    f[owner3] += fxi;
-    f[owner3 + 1] += fyi;
-    torque[owner3 + 2] += tzi;
   }
 }
 

@@ -355,8 +355,9 @@ def main():
         args.nx, args.dtfrac = "10,14", "0.05,0.2,0.8"
     nxs = [int(x) for x in args.nx.split(",")]
     fracs = [float(x) for x in args.dtfrac.split(",")]
-    machine = (f"Machine: {os.cpu_count()} cores, load average at start "
-               f"{os.getloadavg()[0]:.2f} (shared with other jobs: wall times carry noise).")
+    load = os.getloadavg()[0]
+    sharing = ("no other jobs" if load < 1.5 else "shared with other jobs: wall times carry noise")
+    machine = (f"Machine: {os.cpu_count()} cores, load average at start {load:.2f} ({sharing}).")
     if args.from_json:
         data = json.load(open(args.from_json))
         results, machine = data["results"], data.get("machine", machine)
