@@ -18,6 +18,9 @@
 #include <algorithm>
 #include <cstring>
 #include <limits>
+#if defined(__AVX__)
+#include <immintrin.h>
+#endif
 
 using namespace LAMMPS_NS;
 
@@ -286,6 +289,18 @@ void BondMortar::sync_history()
 
 /* ---------------------------------------------------------------------- */
 
+/* The vectorised loop may leave the upper halves of the vector registers
+   dirty (GCC 12 does not always clear them after the damped loop); the
+   SSE code of Debian's LAMMPS that runs next (fix nve/sphere, the pair
+   style) then runs ~3.5 x slower. One vzeroupper per step clears them. */
+
+static inline void clear_upper_vector_state()
+{
+#if defined(__AVX__)
+  _mm256_zeroupper();
+#endif
+}
+
 void BondMortar::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
@@ -306,6 +321,7 @@ void BondMortar::compute(int eflag, int vflag)
   }
   history_dirty = true;
   fix->history_stale = true;
+  clear_upper_vector_state();
 }
 
 namespace {
