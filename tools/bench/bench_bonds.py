@@ -223,6 +223,7 @@ def main(argv=None):
                         "mortar_wave_damped,mortar_two_types; '' for none)")
     args = p.parse_args(argv)
     args.ny_cells = (args.ny + 1) // 2  # hex cell = 2 rows
+    args.lmp = os.path.abspath(args.lmp)  # the runs happen in a scratch directory
     if not os.path.exists(args.lmp):
         p.error(f"{args.lmp} not found (build it: cmake -S . -B build && cmake --build build)")
 
