@@ -360,25 +360,10 @@ inline int evaluate_lane(LawChunk &out, int c, bool active, double dx, double dy
                          double kn, double ks, double cn, double cs, double tension,
                          double cohesion, double friction, double dt)
 {
-  Strength strength;
-  strength.tension = tension;
-  strength.cohesion = cohesion;
-  strength.friction = friction;
-  mortar::Kinematics q;
-  q.dx = dx;
-  q.dy = dy;
-  q.dvx = dvx;
-  q.dvy = dvy;
-  q.wi = wi;
-  q.wj = wj;
-  mortar::Springs k;
-  k.kn = kn;
-  k.ks = ks;
-  k.cn = cn;
-  k.cs = cs;
-  mortar::State s;
-  s.r0 = r0;
-  s.us = us;
+  const Strength strength{tension, cohesion, friction};
+  const mortar::Kinematics q{dx, dy, dvx, dvy, wi, wj};
+  const mortar::Springs k{kn, ks, cn, cs};
+  mortar::State s{r0, us};
   const mortar::Result r = mortar::evaluate_at<DAMPED>(q, fraction, s, k, strength, dt);
   const bool fails = active && r.failure != mortar::Failure::none;
   us = active ? s.us : us;
