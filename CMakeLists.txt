@@ -41,16 +41,25 @@ target_link_libraries(mortar PUBLIC mortar_law mortar_shared ${LAMMPS_LIBRARY} M
 # -fno-trapping-math: lets the compiler evaluate both sides of a select
 # (branch-free failure test), which the bond loop needs to vectorise.
 # -fopenmp-simd: honours `#pragma omp simd` without the OpenMP runtime.
-# None of them changes a result (no fast-math).
+# -ffp-contract=off: no fused multiply-adds, so that the vector copies of
+# the bond loop round exactly as the scalar code (a bond is created with
+# exactly zero stretch; bonded and stock-granular runs stay bit-identical
+# where they should); it costs ~3 % of the bond time.
+# None of them is fast-math: results follow IEEE arithmetic.
 target_compile_options(mortar PRIVATE -Wall -Wextra -Wno-unused-parameter -fno-math-errno
-                       -fno-trapping-math -fopenmp-simd)
-# The bond loop vectorises across bonds with gathers (AVX2 or AVX-512).
-# "native" builds for this machine's CPU; set MORTAR_ARCH to e.g.
-# x86-64-v3 when the build and compute nodes differ, or to "" for the
-# compiler's generic target (no gathers: about 1.7x slower bonds).
-set(MORTAR_ARCH "native" CACHE STRING "-march= for libmortar (empty: compiler default)")
+                       -fno-trapping-math -fopenmp-simd -ffp-contract=off)
+# The bond loop vectorises across bonds. By default (MORTAR_ARCH empty)
+# libmortar is built for the compiler's generic target and carries copies
+# of that loop for AVX-512 and AVX2, chosen at load time from the CPU
+# (function multi-versioning, x86-64 with GCC or Clang): one binary for
+# every x86-64 machine, and on the development machine the fastest choice
+# (docs/benchmarks.md). MORTAR_ARCH=native (or any -march value) compiles
+# everything for that CPU instead, with its own tuning.
+set(MORTAR_ARCH "" CACHE STRING "-march= for libmortar (empty: portable, run-time dispatch)")
 if(MORTAR_ARCH)
   target_compile_options(mortar PRIVATE -march=${MORTAR_ARCH})
+elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_definitions(mortar PRIVATE MORTAR_TARGET_CLONES)
 endif()
 
 add_executable(lmp-mortar src_extension/lammps/main.cpp)

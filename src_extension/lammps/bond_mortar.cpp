@@ -289,10 +289,12 @@ void BondMortar::sync_history()
 
 /* ---------------------------------------------------------------------- */
 
-/* The vectorised loop may leave the upper halves of the vector registers
-   dirty (GCC 12 does not always clear them after the damped loop); the
-   SSE code of Debian's LAMMPS that runs next (fix nve/sphere, the pair
-   style) then runs ~3.5 x slower. One vzeroupper per step clears them. */
+/* Built with -march (MORTAR_ARCH), the vectorised loop may leave the upper
+   halves of the vector registers dirty (GCC 12 does not always clear them
+   after the damped loop); the SSE code of Debian's LAMMPS that runs next
+   (fix nve/sphere, the pair style) then runs ~3.5 x slower. One vzeroupper
+   per step clears them. (The multi-versioned law pass of the portable
+   build returns through GCC's own vzeroupper.) */
 
 static inline void clear_upper_vector_state()
 {
@@ -323,6 +325,18 @@ void BondMortar::compute(int eflag, int vflag)
   fix->history_stale = true;
   clear_upper_vector_state();
 }
+
+// The portable build (MORTAR_ARCH empty) carries copies of the law pass
+// for AVX-512 and AVX2, chosen at load time from the CPU (function
+// multi-versioning); compiled with generic tuning, they load the atoms'
+// state with scalar loads and inserts rather than gather instructions,
+// which is faster on the development machine (docs/benchmarks.md).
+#if defined(MORTAR_TARGET_CLONES)
+#define MORTAR_LAW_PASS_TARGETS \
+  __attribute__((target_clones("avx512f", "avx2", "default")))
+#else
+#define MORTAR_LAW_PASS_TARGETS
+#endif
 
 namespace {
 
@@ -385,7 +399,8 @@ inline int evaluate_lane(LawChunk &out, int c, bool active, double dx, double dy
 // with PERBOND); otherwise every bond's constants come from the
 // bond-ordered arrays. Returns the union of the lanes' LawChunk::Flags.
 template <bool DAMPED, bool PERBOND, bool EVFLAG, bool UNIFORM>
-int law_pass(const LawInput &in, int count, int uniform_type, LawChunk &out)
+MORTAR_LAW_PASS_TARGETS int law_pass(const LawInput &in, int count, int uniform_type,
+                                     LawChunk &out)
 {
   const double *__restrict x = in.x;
   const double *__restrict v = in.v;
