@@ -8,8 +8,9 @@ reports the count of the bond force routine divided by bonds x steps.
     /usr/bin/python3 tools/bench/instructions.py [--nx 60 --ny 40 --steps 300]
     /usr/bin/python3 tools/bench/instructions.py --step --nx 40 --steps 200   # whole step
 
-valgrind 3.19 (Debian bookworm) cannot execute AVX-512: on a CPU with
-AVX-512 count a build made with -DMORTAR_ARCH=x86-64-v3 (AVX2), --lmp.
+valgrind 3.19 (Debian bookworm) cannot execute AVX-512 and reports a CPU
+without it, so the default (portable) build runs its AVX2 copy of the bond
+loop under valgrind; a -DMORTAR_ARCH=native build on an AVX-512 CPU stops.
 """
 import argparse
 import os
@@ -22,7 +23,8 @@ import tempfile
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import bench_bonds  # noqa: E402  (same deck, one definition)
 
-ROUTINE = {"harmonic": r"BondHarmonic::compute", "mortar": r"BondMortar::eval<"}
+ROUTINE = {"harmonic": r"BondHarmonic::compute",
+           "mortar": r"BondMortar::eval<|law_pass<|add_forces\("}  # the loop and its passes
 
 
 def callgrind(arguments: list, workdir: str) -> None:
@@ -33,10 +35,11 @@ def callgrind(arguments: list, workdir: str) -> None:
         return
     if proc.returncode == -signal.SIGILL or "unhandled instruction" in proc.stderr:
         sys.exit("instructions.py: valgrind cannot run this build's instructions (valgrind 3.19 "
-                 "has no AVX-512, which MORTAR_ARCH=native uses on this CPU). Build a copy for "
-                 "AVX2 and pass it:\n  cmake -S . -B build-avx2 -DMORTAR_ARCH=x86-64-v3 && "
-                 "cmake --build build-avx2 -j2 --target lmp-mortar\n  "
-                 "tools/bench/instructions.py --lmp build-avx2/lmp-mortar")
+                 "has no AVX-512, which a -DMORTAR_ARCH=native build uses on this CPU). Count "
+                 "the default (portable) build, whose AVX2 copy valgrind runs:\n  "
+                 "cmake -S . -B build-portable -DMORTAR_ARCH= && "
+                 "cmake --build build-portable -j2 --target lmp-mortar\n  "
+                 "tools/bench/instructions.py --lmp build-portable/lmp-mortar")
     sys.exit(f"instructions.py: valgrind failed (exit {proc.returncode}):\n{proc.stderr[-2000:]}")
 
 
