@@ -1,0 +1,54 @@
+#!/usr/bin/env python3
+"""The numbers docs/experiments.md quotes for a compression run.
+
+From a run directory of inputs/compression/in.compression (as written by
+`python3 -m scenes experiments --only compression`): the first break as a
+fraction of the peak, the nominal modulus (slope of the stress-strain curve
+from a quarter of the first-break strain to the first break), the peak and
+its strain, the strain over which the stress drops to 5 % of the peak, the
+number and modes of the breaks, and the orientation of their crack segments
+(within 30 deg of the horizontal, 30-75 deg, steeper).
+
+    /usr/bin/python3 tools/bench/compression_numbers.py out/compression
+"""
+import argparse
+import os
+import sys
+
+import numpy as np
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+sys.path.insert(0, os.path.join(ROOT, "tests", "lammps"))
+import experiments_common as ec  # noqa: E402  (break records and crack angles, one copy)
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("rundir", help="directory with stress_strain.txt, breaks.log and atoms.*.dump")
+    args = p.parse_args(argv)
+    path = os.path.join(args.rundir, "stress_strain.txt")
+    if not os.path.exists(path):
+        p.error(f"{path} not found: is {args.rundir} a compression run directory?")
+    ss = np.loadtxt(path)
+    strain, stress, broken = ss[:, 0], ss[:, 1], ss[:, 2]
+    ipk, first = int(np.argmax(stress)), int(np.argmax(broken > 0))
+    elastic = (strain > 0.25 * strain[first]) & (np.arange(len(strain)) < first)
+    modulus = np.polyfit(strain[elastic], stress[elastic], 1)[0]
+    after = np.nonzero((np.arange(len(strain)) > ipk) & (stress < 0.05 * stress[ipk]))[0]
+    print(f"first break at {stress[first]:.2f} MPa = {stress[first] / stress[ipk]:.3f} x peak")
+    print(f"nominal modulus {modulus / 1e3:.2f} GPa")
+    print(f"peak {stress[ipk]:.2f} MPa at strain {strain[ipk]:.3e}")
+    if len(after):
+        print(f"drop to 5 % of the peak within {strain[after[0]] - strain[ipk]:.2e} of strain")
+    b = ec.broken_bonds(args.rundir)
+    crack = ec.crack_angle(b["angle"])
+    tilt = np.minimum(crack, 180.0 - crack)
+    print(f"{len(tilt)} breaks: {int(np.sum(b['mode'] == 1))} tension, {int(np.sum(b['mode'] == 2))} shear")
+    print(f"crack segments: {100 * np.mean(tilt < 30):.0f} % within 30 deg of the horizontal, "
+          f"{100 * np.mean((tilt >= 30) & (tilt < 75)):.0f} % 30-75 deg, "
+          f"{100 * np.mean(tilt >= 75):.0f} % steeper")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
