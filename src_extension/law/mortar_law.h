@@ -107,6 +107,16 @@ inline double max_omega_squared(const Springs &k, double mi, double mj, double I
   return normal > tangential ? normal : tangential;
 }
 
+// The same for one bond of a network: each disc's mass and rotational
+// inertia (inertia_factor m R^2, 0.4 for a sphere) divided by its number
+// of bonds zi, zj, lever arms from the radii split of r0.
+inline double bond_omega_squared(const Springs &k, double mi, double mj, double Ri, double Rj,
+                                 double zi, double zj, double r0, double inertia_factor) {
+  const double li = r0 * Ri / (Ri + Rj);
+  return max_omega_squared(k, mi / zi, mj / zj, inertia_factor * mi * Ri * Ri / zi,
+                           inertia_factor * mj * Rj * Rj / zj, li, r0 - li);
+}
+
 // Where the contact point sits on the centre line, as a fraction of r
 // measured from disc i: the radii split the distance.
 inline double contact_fraction(double ri, double rj) { return ri / (ri + rj); }

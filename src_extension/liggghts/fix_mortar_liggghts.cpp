@@ -819,12 +819,9 @@ double FixMortar::critical_timestep()
       const double r0 = b[R0];
       if (!(r0 > 0.0)) continue;
       const mortar::Springs k = springs_of(static_cast<int>(b[TYPE]), rmass[i], rmass[j], r0);
-      const double zi = coordination[i], zj = coordination[j];
-      const double mi = rmass[i] / zi, mj = rmass[j] / zj;
-      const double Ii = inertia * rmass[i] * radius[i] * radius[i] / zi;
-      const double Ij = inertia * rmass[j] * radius[j] * radius[j] / zj;
-      const double li = r0 * radius[i] / (radius[i] + radius[j]);
-      omega2 = std::max(omega2, mortar::max_omega_squared(k, mi, mj, Ii, Ij, li, r0 - li));
+      omega2 = std::max(omega2, mortar::bond_omega_squared(k, rmass[i], rmass[j], radius[i],
+                                                           radius[j], coordination[i],
+                                                           coordination[j], r0, inertia));
     }
   double all = 0.0;
   MPI_Allreduce(&omega2, &all, 1, MPI_DOUBLE, MPI_MAX, world);

@@ -918,6 +918,17 @@ TEST(Frequencies, MaxOmegaSquaredHandValues) {
               10.0 * (1.0 + 0.25 + 2.0 + 4.0 / 3.0), 1e-12);
 }
 
+TEST(Frequencies, BondShareOfTheNetworkBound) {
+  // Masses and inertias (0.4 m R^2) shared out over 3 and 6 bonds, lever
+  // arms 1 * 0.2/0.5 and 1 * 0.3/0.5 of r0 = 1.
+  const mortar::Springs k = springs(0.0, 10.0);
+  const double mi = 1.0, mj = 4.0, Ri = 0.2, Rj = 0.3, zi = 3.0, zj = 6.0;
+  const double expected = mortar::max_omega_squared(
+      k, mi / zi, mj / zj, 0.4 * mi * Ri * Ri / zi, 0.4 * mj * Rj * Rj / zj, 0.4, 0.6);
+  EXPECT_DOUBLE_EQ(mortar::bond_omega_squared(k, mi, mj, Ri, Rj, zi, zj, 1.0, 0.4), expected);
+  EXPECT_NEAR(expected, 10.0 * (3.0 + 1.5 + 0.16 * 3.0 / 0.016 + 0.36 * 6.0 / 0.144), 1e-9);
+}
+
 TEST(Frequencies, SingleBondEigenvaluesFromKernelStiffness) {
   // The kernel's linearised stiffness for one bond has exactly the two nonzero
   // eigenvalues kn(1/mi+1/mj) and ks(1/mi+1/mj+li^2/Ii+lj^2/Ij).

@@ -163,22 +163,28 @@ def parse_log(text):
             "steps": int(steps), "atoms": int(atoms), "bonds": bonds}
 
 
+def lammps_command(lmp, path, log, np_=1, mpirun="mpirun"):
+    """Command line and environment of one LAMMPS run: one OpenMP thread,
+    mpirun for np_ > 1 (oversubscribed beyond the cores; allowed as root)."""
+    cmd = [lmp, "-in", path, "-log", log, "-screen", "none"]
+    env = dict(os.environ)
+    env.setdefault("OMP_NUM_THREADS", "1")
+    if np_ > 1:
+        extra = ["--oversubscribe"] if np_ > (os.cpu_count() or 1) else []
+        cmd = [shutil.which(mpirun) or mpirun, "-np", str(np_)] + extra + cmd
+        if hasattr(os, "geteuid") and os.geteuid() == 0:
+            env.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
+            env.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
+    return cmd, env
+
+
 def run_style(style, args, workdir):
     text = deck(style, args.nx, args.ny_cells, args.steps, args.warmup, args.temp, args.seed)
     path = os.path.join(workdir, f"in.{style}")
     log = os.path.join(workdir, f"log.{style}")
     with open(path, "w") as f:
         f.write(text)
-    cmd = [args.lmp, "-in", path, "-log", log, "-screen", "none"]
-    env = dict(os.environ)
-    env.setdefault("OMP_NUM_THREADS", "1")
-    if args.np > 1:
-        mpirun = shutil.which(args.mpirun) or args.mpirun
-        extra = ["--oversubscribe"] if args.np > (os.cpu_count() or 1) else []
-        cmd = [mpirun, "-np", str(args.np)] + extra + cmd
-        if hasattr(os, "geteuid") and os.geteuid() == 0:
-            env.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
-            env.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
+    cmd, env = lammps_command(args.lmp, path, log, args.np, args.mpirun)
     t0 = time.time()
     proc = subprocess.run(cmd, cwd=workdir, env=env, stdout=subprocess.PIPE,
                           stderr=subprocess.STDOUT, universal_newlines=True)

@@ -90,12 +90,7 @@ def run(args, name, deck, np_, workdir):
     log = os.path.join(workdir, f"log.{name}")
     with open(path, "w") as f:
         f.write(deck)
-    cmd = [args.lmp, "-in", path, "-log", log, "-screen", "none"]
-    env = dict(os.environ, OMP_NUM_THREADS="1")
-    if np_ > 1:
-        cmd = [args.mpirun, "-np", str(np_)] + cmd
-        env.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
-        env.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
+    cmd, env = bench_bonds.lammps_command(args.lmp, path, log, np_, args.mpirun)
     if os.path.exists("/usr/bin/time"):
         cmd = ["/usr/bin/time", "-v"] + cmd
     t0 = time.perf_counter()
@@ -271,7 +266,7 @@ def main():
     if out["step"]:
         md.append("")
         md.append("| bonds | discs | steps | contacts-only ns/particle/step (CPU) | bonded ns/particle/step (CPU) | ratio | "
-                  "bonded: Bond / Pair / Modify / Comm / Neigh share |")
+                  "bonded: Bond / Pair / Modify / Comm share |")
         md.append("|---:|---:|---:|---:|---:|---:|---|")
         for size, d in out["step"].items():
             b, c = d["bonded"], d["contacts"]
