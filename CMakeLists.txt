@@ -22,8 +22,9 @@ endif()
 add_library(mortar_law INTERFACE)
 target_include_directories(mortar_law INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src_extension/law)
 
-# Engine-independent bookkeeping both adapters share (breaks: records, log;
-# header only, needs MPI).
+# Engine-independent glue both adapters share (header only, needs MPI):
+# coefficients, history records, the chunked force loop, breaks, the
+# time-step report.
 add_library(mortar_shared INTERFACE)
 target_include_directories(mortar_shared INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src_extension/shared)
 target_link_libraries(mortar_shared INTERFACE MPI::MPI_CXX)
@@ -33,6 +34,7 @@ add_library(mortar SHARED
   src_extension/lammps/bond_mortar.cpp
   src_extension/lammps/fix_mortar.cpp
   src_extension/lammps/fix_mortar_bonds.cpp
+  src_extension/lammps/fix_mortar_history.cpp
   src_extension/lammps/mortar_register.cpp)
 target_include_directories(mortar PUBLIC ${LAMMPS_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/src_extension/lammps)
 target_compile_definitions(mortar PUBLIC LAMMPS_SMALLBIG)

@@ -5,6 +5,9 @@
 #include "atom.h"
 #include "atom_vec.h"
 #include "bond_mortar.h"
+#include "fix_mortar_history.h"
+#include "mortar_timestep.h"
+#include "neighbor.h"
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
@@ -26,16 +29,17 @@ using namespace FixConst;
 static constexpr int BREAK_COLUMNS = mortar::kBreakColumns;
 
 FixMortar::FixMortar(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), history_stale(false), history_(nullptr), width(0), dtcheck(DtCheck::warn), log_file(nullptr),
-    breaks_every(0), bonds_every(0), check_every(100), compact_pending(true), broken_tension(0), broken_shear(0), local_rows(nullptr),
-    max_local_rows(0), coordination(nullptr), max_coordination(0), dtcrit_step(-1),
-    dtcrit_value(0.0)
+    Fix(lmp, narg, arg), history(nullptr), dtcheck(DtCheck::warn), log_file(nullptr),
+    breaks_every(0), bonds_every(0), check_every(100), local_rows(nullptr), max_local_rows(0),
+    coordination(nullptr), max_coordination(0), vector_step(-1)
 {
   if (igroup != 0)
     error->all(FLERR, "fix {} mortar: the group must be 'all' (the fix keeps the history of "
                       "every mortar bond), got '{}'", id, arg[1]);
+  // A fix being replaced (same ID given again) is already gone: its slot is null.
   for (int i = 0; i < modify->nfix; i++)
-    if (strcmp(modify->fix[i]->style, "mortar") == 0 && strcmp(modify->fix[i]->id, id) != 0)
+    if (modify->fix[i] && strcmp(modify->fix[i]->style, "mortar") == 0 &&
+        strcmp(modify->fix[i]->id, id) != 0)
       error->all(FLERR, "fix {} mortar: fix mortar is already defined (ID {}); define it once",
                  id, modify->fix[i]->id);
   if (!atom->avec->bonds_allow)
@@ -43,6 +47,7 @@ FixMortar::FixMortar(LAMMPS *lmp, int narg, char **arg) :
                       "sphere bond'", id);
 
   bool append = false;
+  wd_section = 0;    // `data yes`: the MortarHistory section in data files
   for (int iarg = 3; iarg < narg; iarg += 2) {
     if (iarg + 1 >= narg)
       error->all(FLERR, "fix {} mortar: keyword '{}' needs a value", id, arg[iarg]);
@@ -64,6 +69,10 @@ FixMortar::FixMortar(LAMMPS *lmp, int narg, char **arg) :
         error->all(FLERR, "fix {} mortar: {} needs a positive number of steps, got {}", id, key,
                    val);
       (strcmp(key, "breaks") == 0 ? breaks_every : bonds_every) = every;
+    } else if (strcmp(key, "data") == 0) {
+      if (strcmp(val, "yes") == 0) wd_section = 1;
+      else if (strcmp(val, "no") == 0) wd_section = 0;
+      else error->all(FLERR, "fix {} mortar: data must be yes or no, got '{}'", id, val);
     } else if (strcmp(key, "check") == 0) {
       check_every = utils::inumeric(FLERR, val, false, lmp);
       if (check_every < 0)
@@ -71,14 +80,11 @@ FixMortar::FixMortar(LAMMPS *lmp, int narg, char **arg) :
                    id, val);
     } else
       error->all(FLERR, "fix {} mortar: unknown keyword '{}' (expected dtcheck, log, append, "
-                        "breaks, bonds, check)", id, key);
+                        "breaks, bonds, check, data)", id, key);
   }
 
-  restart_global = 1;
-  restart_peratom = 1;
-  create_attribute = 1;
   vector_flag = 1;
-  size_vector = 5;
+  size_vector = 6;
   global_freq = 1;
   extvector = 0;
   nevery = 1;
@@ -90,13 +96,7 @@ FixMortar::FixMortar(LAMMPS *lmp, int narg, char **arg) :
     size_local_rows = 0;
     local_freq = breaks_every;
   }
-
-  width = std::max(1, atom->bond_per_atom) * NHISTORY;
-  maxexchange = width;
-  grow_arrays(atom->nmax);
-  atom->add_callback(Atom::GROW);
-  atom->add_callback(Atom::RESTART);
-  for (int i = 0; i < atom->nmax; i++) set_arrays(i);
+  std::fill(vector_cache, vector_cache + 6, 0.0);
 
   if (!log_path.empty() && comm->me == 0) {
     log_file = fopen(log_path.c_str(), append ? "a" : "w");
@@ -109,13 +109,10 @@ FixMortar::FixMortar(LAMMPS *lmp, int narg, char **arg) :
 
 FixMortar::~FixMortar()
 {
-  atom->delete_callback(id, Atom::GROW);
-  atom->delete_callback(id, Atom::RESTART);
-  if (bonds_every > 0) {
+  if (bonds_every > 0 && modify) {
     const int ibonds = modify->find_fix(std::string(id) + "_bonds");
     if (ibonds >= 0) modify->delete_fix(ibonds);
   }
-  memory->destroy(history_);
   memory->destroy(local_rows);
   memory->destroy(coordination);
   if (log_file) fclose(log_file);
@@ -123,11 +120,12 @@ FixMortar::~FixMortar()
 
 int FixMortar::setmask()
 {
-  return PRE_EXCHANGE | MIN_PRE_EXCHANGE | END_OF_STEP | MIN_POST_FORCE | POST_RUN;
+  return END_OF_STEP | POST_RUN;
 }
 
 void FixMortar::post_constructor()
 {
+  history = FixMortarHistory::instance(lmp);
   if (bonds_every > 0)
     modify->add_fix(fmt::format("{}_bonds all MORTAR_BONDS {} {}", id, bonds_every, id));
 }
@@ -136,14 +134,12 @@ void FixMortar::init()
 {
   if (!force->bond || strcmp(force->bond_style, "mortar") != 0)
     error->all(FLERR, "fix {} mortar requires bond_style mortar", id);
-  if (std::max(1, atom->bond_per_atom) * NHISTORY != width)
-    error->all(FLERR, "fix {} mortar: bonds per atom changed since the fix was defined", id);
   if (force->special_lj[1] != 1.0 && comm->me == 0)
     error->warning(FLERR,
                    "fix {} mortar: special_bonds lj 1-2 weight is {}, not 1: a pair style "
                    "that honours it would not let broken pairs touch",
                    id, force->special_lj[1]);
-  static_cast<BondMortar *>(force->bond)->invalidate_cache();
+  history = FixMortarHistory::instance(lmp);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -152,12 +148,10 @@ void FixMortar::setup(int)
 {
   process_breaks();
   if (breaks_every > 0 && update->ntimestep % breaks_every == 0) refresh_local_array();
+  report_fresh_bonds();
+  refresh_vector();
   check_timestep();
-}
-
-void FixMortar::min_setup(int vflag)
-{
-  setup(vflag);
+  check_reach();
 }
 
 /* Breaks are reduced over the ranks only when someone looks: at output
@@ -168,16 +162,15 @@ void FixMortar::min_setup(int vflag)
 
 void FixMortar::end_of_step()
 {
+  if (history->last_compute_setup) {    // no step since the setup: rerun
+    history->rerun_detected = true;
+    history->check_run();
+  }
   const bigint step = update->ntimestep;
   if (check_every > 0 && step % check_every == 0) check_finite();
   const bool refresh = breaks_every > 0 && step % breaks_every == 0;
   if (refresh || step == output->next || step == update->laststep) process_breaks();
   if (refresh) refresh_local_array();
-}
-
-void FixMortar::min_post_force(int)
-{
-  process_breaks();
 }
 
 /* Stop at the first atom whose position, velocity, force, angular velocity
@@ -195,94 +188,26 @@ void FixMortar::check_finite()
       error->one(FLERR,
                  "fix {} mortar: atom {} has a non-finite {} ({}, {}, {}) at step {}; the time "
                  "step may be too large (critical {:.6g}) or a force diverged",
-                 id, atom->tag[i], names[a], q[0], q[1], q[2], update->ntimestep, dtcrit_value);
+                 id, atom->tag[i], names[a], q[0], q[1], q[2], update->ntimestep, vector_cache[4]);
     }
-}
-
-/* ---------------------------------------------------------------------- */
-
-void FixMortar::sync_history()
-{
-  if (!history_stale) return;
-  history_stale = false;
-  if (force->bond && strcmp(force->bond_style, "mortar") == 0)
-    static_cast<BondMortar *>(force->bond)->sync_history();
-}
-
-void FixMortar::setup_pre_exchange()
-{
-  sync_history();
-  compact_pending = true;    // bonds of type 0 may come from a data or restart file
-  remove_broken_bonds();
-}
-
-void FixMortar::pre_exchange()
-{
-  sync_history();
-  remove_broken_bonds();
-}
-
-void FixMortar::min_pre_exchange()
-{
-  sync_history();
-  remove_broken_bonds();
-}
-
-/* A broken bond has type 0 from the step it breaks. Before the next
-   neighbour build it leaves its owner's bond list altogether (history
-   slots shift with it): LAMMPS's bond-list builder would otherwise still
-   look up the partner, which may have flown out of reach, and stop with
-   "Bond atoms missing". Called only where the bond list is rebuilt next. */
-
-void FixMortar::remove_broken_bonds()
-{
-  if (!compact_pending) return;
-  compact_pending = false;
-  int *num_bond = atom->num_bond;
-  int **bond_type = atom->bond_type;
-  tagint **bond_atom = atom->bond_atom;
-  for (int i = 0; i < atom->nlocal; i++) {
-    int kept = 0;
-    for (int m = 0; m < num_bond[i]; m++) {
-      if (bond_type[i][m] <= 0) continue;
-      if (kept != m) {
-        bond_type[i][kept] = bond_type[i][m];
-        bond_atom[i][kept] = bond_atom[i][m];
-        memcpy(history(i, kept), history(i, m), sizeof(double) * NHISTORY);
-      }
-      kept++;
-    }
-    for (int m = kept; m < num_bond[i]; m++) history(i, m)[PARTNER] = 0.0;
-    num_bond[i] = kept;
-  }
 }
 
 void FixMortar::post_run()
 {
-  sync_history();
   process_breaks();
+  refresh_vector();
+  vector_cache[4] = critical_timestep();
 }
 
 /* ---------------------------------------------------------------------- */
 
-int FixMortar::find_slot(int i, tagint partner) const
-{
-  const int nb = atom->num_bond[i];
-  const tagint *bonded = atom->bond_atom[i];
-  for (int m = 0; m < nb; m++)
-    if (bonded[m] == partner) return m;
-  return -1;
-}
-
-void FixMortar::record_break(int i, int j, int slot, int type, int mode, double fn, double fs)
+void FixMortar::record_break(int i, int j, int type, int mode, double fn, double fs)
 {
   double **x = atom->x;
   double mid[3] = {0.5 * (x[i][0] + x[j][0]), 0.5 * (x[i][1] + x[j][1]), 0.5 * (x[i][2] + x[j][2])};
   domain->remap(mid);
   pending.push_back({update->ntimestep, atom->tag[i], atom->tag[j], mid[0], mid[1], mode, fn, fs,
                      type});
-  history(i, slot)[PARTNER] = 0.0;    // a later bond in this slot starts afresh
-  compact_pending = true;
 }
 
 /* Counts, log and local array of the breaks of this step (collective). */
@@ -294,8 +219,8 @@ void FixMortar::process_breaks()
   if (all[0] + all[1] == 0) return;
 
   atom->nbonds -= all[0] + all[1];
-  broken_tension += all[0];
-  broken_shear += all[1];
+  history->broken_tension += all[0];
+  history->broken_shear += all[1];
   if (!log_path.empty()) mortar::write_break_log(log_file, pending, world);
   if (breaks_every > 0) window.insert(window.end(), pending.begin(), pending.end());
   pending.clear();
@@ -317,14 +242,26 @@ void FixMortar::refresh_local_array()
 
 /* ---------------------------------------------------------------------- */
 
-bigint FixMortar::count_intact() const
+/* The global vector, as of now (collective). Bonds of a type != 0 are
+   intact (a bond turned off by delete_bonds is intact, and LAMMPS counts
+   it in thermo `bonds` too). */
+
+void FixMortar::refresh_vector()
 {
-  bigint mine = 0, all = 0;
+  bigint mine[2] = {0, 0}, all[2] = {0, 0};
   for (int i = 0; i < atom->nlocal; i++)
-    for (int m = 0; m < atom->num_bond[i]; m++)
-      if (atom->bond_type[i][m] > 0) mine++;
-  MPI_Allreduce(&mine, &all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
-  return all;
+    for (int m = 0; m < atom->num_bond[i]; m++) {
+      const int type = atom->bond_type[i][m];
+      if (type != 0) mine[0]++;
+      if (type < 0) mine[1]++;
+    }
+  MPI_Allreduce(mine, all, 2, MPI_LMP_BIGINT, MPI_SUM, world);
+  vector_cache[0] = static_cast<double>(all[0]);
+  vector_cache[1] = static_cast<double>(history->broken_tension + history->broken_shear);
+  vector_cache[2] = static_cast<double>(history->broken_tension);
+  vector_cache[3] = static_cast<double>(history->broken_shear);
+  vector_cache[5] = static_cast<double>(all[1]);
+  vector_step = update->ntimestep;
 }
 
 /* Element-by-element bound on the network's highest frequency: each disc's
@@ -364,9 +301,9 @@ double FixMortar::critical_timestep()
       int j = atom->map(atom->bond_atom[i][m]);
       if (j < 0) continue;
       j = domain->closest_image(i, j);
-      const double *h = history_[i] + m * NHISTORY;
-      double r0 = h[R0];
-      if (h[PARTNER] != static_cast<double>(atom->bond_atom[i][m])) {
+      const double *h = history->record(i, m);
+      double r0 = h[mortar::R0];
+      if (h[mortar::PARTNER] != static_cast<double>(atom->bond_atom[i][m])) {
         const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1];
         r0 = sqrt(dx * dx + dy * dy);
       }
@@ -378,134 +315,154 @@ double FixMortar::critical_timestep()
     }
   double all = 0.0;
   MPI_Allreduce(&omega2, &all, 1, MPI_DOUBLE, MPI_MAX, world);
-  return all > 0.0 ? 2.0 / sqrt(all) : std::numeric_limits<double>::infinity();
+  return mortar::critical_timestep_of(all);
 }
 
 void FixMortar::check_timestep()
 {
   const double dtc = critical_timestep();
-  dtcrit_value = dtc;
-  dtcrit_step = update->ntimestep;
+  vector_cache[4] = dtc;
 
   // The seed's eq. (3): dt < Dmin / Vp, for bond types given by wave speed.
   const BondMortar *bond = static_cast<BondMortar *>(force->bond);
   double vpmax = 0.0;
   for (int t = 1; t <= atom->nbondtypes; t++)
-    if (bond->uses_wave_speeds(t)) vpmax = std::max(vpmax, bond->p_wave_speed(t));
+    if (bond->coeff_of(t).speeds) vpmax = std::max(vpmax, bond->coeff_of(t).vp);
   double dmin = std::numeric_limits<double>::infinity(), dmin_all;
   for (int i = 0; i < atom->nlocal; i++) dmin = std::min(dmin, 2.0 * atom->radius[i]);
   MPI_Allreduce(&dmin, &dmin_all, 1, MPI_DOUBLE, MPI_MIN, world);
 
   const double dt = update->dt;
-  const bigint intact = count_intact();
   if (comm->me == 0) {
-    std::string msg = fmt::format("fix {} mortar: {} intact bonds, {} broken; dt = {:.6g}, "
-                                  "critical dt (stiffest bond, rotations included) = {:.6g}",
-                                  id, intact, broken_tension + broken_shear, dt, dtc);
-    if (vpmax > 0.0) msg += fmt::format(", seed eq. (3) Dmin/Vp = {:.6g}", dmin_all / vpmax);
+    std::string msg = mortar::timestep_report(id, static_cast<long long>(vector_cache[0]),
+                                              static_cast<long long>(vector_cache[1]), dt, dtc);
+    if (vpmax > 0.0) msg += mortar::seed_bound_text(dmin_all / vpmax);
     utils::logmesg(lmp, msg + "\n");
   }
   if (dtcheck == DtCheck::off || !(dt > dtc)) return;
-  const std::string problem = fmt::format(
-      "fix {} mortar: timestep {:.6g} exceeds the critical time step {:.6g} of the bond network "
-      "(ratio {:.3g}); reduce the timestep", id, dt, dtc, dt / dtc);
+  const std::string problem = mortar::timestep_problem(id, dt, dtc);
   if (dtcheck == DtCheck::error) error->all(FLERR, problem);
   if (comm->me == 0) error->warning(FLERR, problem);
 }
 
+/* A bond whose partner is beyond the ghost cutoff cannot be computed:
+   LAMMPS stops with "Bond atoms missing". Check the longest bond (with the
+   skin it may still grow by before the next reneighbouring) once per run. */
+
+void FixMortar::check_reach()
+{
+  double longest[2] = {0.0, 0.0};    // length, and the owner's ID of that bond
+  double **x = atom->x;
+  for (int i = 0; i < atom->nlocal; i++)
+    for (int m = 0; m < atom->num_bond[i]; m++) {
+      if (atom->bond_type[i][m] == 0) continue;
+      int j = atom->map(atom->bond_atom[i][m]);
+      if (j < 0) continue;
+      j = domain->closest_image(i, j);
+      const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1];
+      const double r = sqrt(dx * dx + dy * dy);
+      if (r > longest[0]) {
+        longest[0] = r;
+        longest[1] = static_cast<double>(atom->tag[i]);
+      }
+    }
+  struct { double value; int rank; } mine = {longest[0], comm->me}, all;
+  MPI_Allreduce(&mine, &all, 1, MPI_DOUBLE_INT, MPI_MAXLOC, world);
+  MPI_Bcast(longest, 2, MPI_DOUBLE, all.rank, world);
+  const double cutoff = comm->cutghostuser > neighbor->cutneighmax ? comm->cutghostuser
+                                                                   : neighbor->cutneighmax;
+  const double reach = longest[0] + neighbor->skin;
+  if (reach > cutoff && comm->me == 0)
+    error->warning(FLERR,
+                   "fix {} mortar: the longest mortar bond (owned by atom {}) is {:.6g} long; "
+                   "with the neighbour skin {:.6g} it may reach {:.6g}, beyond the ghost cutoff "
+                   "{:.6g}, and LAMMPS would lose its partner (\"Bond atoms missing\"): raise "
+                   "it with 'comm_modify cutoff {:.6g}'",
+                   id, static_cast<tagint>(longest[1]), longest[0], neighbor->skin, reach,
+                   cutoff, 1.1 * reach);
+}
+
+/* Bonds with no history start stress-free at their current length. That is
+   the intended start for bonds from create_bonds or a packing builder, and
+   a silent loss for bonds read back from a run: say so when bonds read by
+   read_data carried no MortarHistory section. */
+
+void FixMortar::report_fresh_bonds()
+{
+  bigint counts[2] = {history->fresh_bonds, history->atoms_created}, all[2] = {0, 0};
+  MPI_Allreduce(counts, all, 2, MPI_LMP_BIGINT, MPI_SUM, world);
+  if (all[0] > 0 && all[1] > 0 && !history->history_section_read && comm->me == 0)
+    error->warning(FLERR,
+                   "fix {} mortar: {} bonds start stress-free (reference length = their current "
+                   "length): they belong to atoms created since the last run (read_data, "
+                   "create_atoms) and have no history. Right for a new specimen; to continue a "
+                   "run from a data file, write it with write_data under 'fix ... mortar data yes' "
+                   "and read it with 'read_data FILE ... fix {} NULL {}'",
+                   id, all[0], id, kSection);
+  else if (all[0] > 0 && comm->me == 0)
+    utils::logmesg(lmp, fmt::format("fix {} mortar: {} new bonds (stress-free at their current "
+                                    "length)\n", id, all[0]));
+  history->fresh_bonds = 0;
+  history->atoms_created = 0;
+  history->history_section_read = false;
+}
+
+/* Collective during a run, where every rank reads the vector (thermo, fix
+   halt, variables), at most once per step. Outside a run the values of the
+   end of the last run (or of its setup), so that reading it on one rank
+   alone (python3-lammps) is safe. */
+
 double FixMortar::compute_vector(int n)
 {
-  process_breaks();    // collective, like every caller of compute_vector
-  switch (n) {
-    case 0: return static_cast<double>(count_intact());
-    case 1: return static_cast<double>(broken_tension + broken_shear);
-    case 2: return static_cast<double>(broken_tension);
-    case 3: return static_cast<double>(broken_shear);
-    case 4:
-      if (dtcrit_step != update->ntimestep) {
-        dtcrit_value = critical_timestep();
-        dtcrit_step = update->ntimestep;
-      }
-      return dtcrit_value;
+  if (update->whichflag != 0 && vector_step != update->ntimestep) {
+    process_breaks();
+    refresh_vector();
+    vector_cache[4] = critical_timestep();
   }
-  return 0.0;
+  return n >= 0 && n < 6 ? vector_cache[n] : 0.0;
 }
 
-/* ---- per-atom history: grow, copy, migrate, restart ------------------- */
+/* ---- data file: the MortarHistory section ------------------------------ */
 
-void FixMortar::grow_arrays(int nmax)
+void FixMortar::write_data_section_size(int, int &nx, int &ny)
 {
-  sync_history();    // the bond style points into the rows about to move
-  memory->grow(history_, nmax, width, "mortar:history");
+  nx = history->section_rows();
+  ny = 6;
 }
 
-void FixMortar::copy_arrays(int i, int j, int)
+void FixMortar::write_data_section_pack(int, double **buf)
 {
-  sync_history();
-  memcpy(history_[j], history_[i], sizeof(double) * width);
+  history->pack_section(buf);
 }
 
-void FixMortar::set_arrays(int i)
+void FixMortar::write_data_section_keyword(int, FILE *fp)
 {
-  std::fill(history_[i], history_[i] + width, 0.0);
+  fmt::print(fp, "\n{}\n\n", kSection);
+  fmt::print(fp, "counters {} {}\n", history->broken_tension, history->broken_shear);
 }
 
-int FixMortar::pack_exchange(int i, double *buf)
+void FixMortar::write_data_section(int, FILE *fp, int n, double **buf, int)
 {
-  sync_history();
-  memcpy(buf, history_[i], sizeof(double) * width);
-  return width;
+  for (int k = 0; k < n; k++)
+    fmt::print(fp, "{} {} {:.17g} {:.17g} {:.17g} {:.17g}\n", static_cast<tagint>(buf[k][0]),
+               static_cast<tagint>(buf[k][1]), buf[k][2], buf[k][3], buf[k][4], buf[k][5]);
 }
 
-int FixMortar::unpack_exchange(int nlocal, double *buf)
+bigint FixMortar::read_data_skip_lines(char *keyword)
 {
-  memcpy(history_[nlocal], buf, sizeof(double) * width);
-  return width;
+  if (strcmp(keyword, kSection) != 0)
+    error->all(FLERR, "fix {} mortar reads the data-file section {}, not '{}'", id, kSection,
+               keyword);
+  history->begin_section();
+  return atom->nbonds + 1;
 }
 
-int FixMortar::pack_restart(int i, double *buf)
+void FixMortar::read_data_section(char *keyword, int n, char *buf, tagint id_offset)
 {
-  sync_history();
-  buf[0] = width + 1;    // other fixes skip this record by its length
-  memcpy(buf + 1, history_[i], sizeof(double) * width);
-  return width + 1;
-}
-
-void FixMortar::unpack_restart(int nlocal, int nth)
-{
-  double **extra = atom->extra;
-  int m = 0;
-  for (int k = 0; k < nth; k++) m += static_cast<int>(extra[nlocal][m]);
-  if (static_cast<int>(extra[nlocal][m]) != width + 1)
-    error->one(FLERR, "fix {} mortar: restart file has {} history values per atom, expected {}",
-               id, static_cast<int>(extra[nlocal][m]) - 1, width);
-  memcpy(history_[nlocal], &extra[nlocal][m + 1], sizeof(double) * width);
-}
-
-int FixMortar::size_restart(int)
-{
-  return width + 1;
-}
-
-int FixMortar::maxsize_restart()
-{
-  return width + 1;
-}
-
-void FixMortar::write_restart(FILE *fp)
-{
-  if (comm->me != 0) return;
-  const double counts[2] = {(double) broken_tension, (double) broken_shear};
-  const int size = sizeof(counts);
-  fwrite(&size, sizeof(int), 1, fp);
-  fwrite(counts, sizeof(double), 2, fp);
-}
-
-void FixMortar::restart(char *buf)
-{
-  const double *counts = reinterpret_cast<double *>(buf);
-  broken_tension = static_cast<bigint>(counts[0]);
-  broken_shear = static_cast<bigint>(counts[1]);
+  if (id_offset != 0)
+    error->all(FLERR, "fix {} mortar: read_data add with an ID offset cannot restore the {} "
+                      "section", id, kSection);
+  history->read_section(n, buf);
 }
 
 /* ---- coordination counts for dt_crit ---------------------------------- */
@@ -534,7 +491,6 @@ void FixMortar::unpack_reverse_comm(int n, int *list, double *buf)
 
 double FixMortar::memory_usage()
 {
-  return static_cast<double>(atom->nmax) * width * sizeof(double) +
-         static_cast<double>(max_local_rows) * BREAK_COLUMNS * sizeof(double) +
+  return static_cast<double>(max_local_rows) * BREAK_COLUMNS * sizeof(double) +
          static_cast<double>(max_coordination) * sizeof(double);
 }

@@ -1,6 +1,9 @@
-/* fix mortar: keeps the history of every mortar bond (partner tag, r0, us)
-   with the atoms, processes and logs bond failures, and reports the bond
-   network's counts and critical time step. Required by bond_style mortar. */
+/* fix mortar: processes and logs the failures of mortar bonds, reports the
+   bond network's counts and critical time step, and writes and reads the
+   bonds' history as a data-file section. Required by bond_style mortar.
+   The history itself is owned by fix MORTAR_HISTORY (fix_mortar_history.h),
+   which outlives this fix, so that `unfix` and a new `fix ... mortar` lose
+   nothing. */
 
 #ifdef FIX_CLASS
 // clang-format off
@@ -20,11 +23,12 @@ FixStyle(mortar,FixMortar);
 
 namespace LAMMPS_NS {
 
+class FixMortarHistory;
+
 class FixMortar : public Fix {
  public:
-  // Per-bond history slot: partner tag (as double), reference length, us.
-  enum { PARTNER = 0, R0 = 1, US = 2, NHISTORY = 3 };
   enum class DtCheck { off, warn, error };
+  static constexpr const char *kSection = "MortarHistory";
 
   FixMortar(class LAMMPS *, int, char **);
   ~FixMortar() override;
@@ -32,75 +36,58 @@ class FixMortar : public Fix {
   void post_constructor() override;
   void init() override;
   void setup(int) override;
-  void min_setup(int) override;
   void end_of_step() override;
-  void min_post_force(int) override;
+  void post_run() override;
   double compute_vector(int) override;
 
-  void grow_arrays(int) override;
-  void copy_arrays(int, int, int) override;
-  void set_arrays(int) override;
-  int pack_exchange(int, double *) override;
-  int unpack_exchange(int, double *) override;
-  int pack_restart(int, double *) override;
-  void unpack_restart(int, int) override;
-  int size_restart(int) override;
-  int maxsize_restart() override;
-  void write_restart(FILE *) override;
-  void restart(char *) override;
+  // data file: the MortarHistory section
+  void write_data_section_size(int, int &, int &) override;
+  void write_data_section_pack(int, double **) override;
+  void write_data_section_keyword(int, FILE *) override;
+  void write_data_section(int, FILE *, int, double **, int) override;
+  bigint read_data_skip_lines(char *) override;
+  void read_data_section(char *, int, char *, tagint) override;
+
   int pack_forward_comm(int, int *, double *, int, int *) override;
   void unpack_forward_comm(int, int, double *) override;
   int pack_reverse_comm(int, int, double *) override;
   void unpack_reverse_comm(int, int *, double *) override;
   double memory_usage() override;
 
-  // Set by bond_style mortar when its working copy of the history is newer
-  // than the atoms'; sync_history() brings the atoms' copy up to date.
-  bool history_stale;
-  void sync_history();
-  void setup_pre_exchange() override;
-  void pre_exchange() override;
-  void min_pre_exchange() override;
-  void post_run() override;
-
-  // History of slot m of local atom i (owner of the bond).
-  double *history(int i, int m) { return history_[i] + m * NHISTORY; }
-  // Slot of the bond of local atom i with the atom tagged `partner`, or -1.
-  int find_slot(int i, tagint partner) const;
   // Called by bond_style mortar when a bond fails (i = owner, j = partner).
-  void record_break(int i, int j, int slot, int type, int mode, double fn, double fs);
+  void record_break(int i, int j, int type, int mode, double fn, double fs);
   // Critical time step of the current bond network (collective).
   double critical_timestep();
 
  private:
-  double **history_;
-  int width;    // doubles per atom: bond_per_atom * NHISTORY
+  FixMortarHistory *history;
   DtCheck dtcheck;
   std::string log_path;
   FILE *log_file;
   int breaks_every, bonds_every;
   int check_every;    // steps between checks for non-finite atom state (0 = off)
-  void check_finite();
-  bool compact_pending;    // a bond of this rank broke since the last compaction
-  void remove_broken_bonds();
 
   using BreakRecord = mortar::BreakRecord;
   std::vector<BreakRecord> pending;    // this rank's breaks not yet processed
   std::vector<BreakRecord> window;     // breaks since the last local-array refresh
-  bigint broken_tension, broken_shear;
 
   double **local_rows;
   int max_local_rows;
 
   double *coordination;    // intact bonds per atom, for dt_crit
   int max_coordination;
-  bigint dtcrit_step;
-  double dtcrit_value;
+  // The global vector as of the last collective update (readable on any
+  // rank at any time, e.g. by python3-lammps on rank 0 alone).
+  double vector_cache[6];
+  bigint vector_step;
 
+  void check_finite();
   void process_breaks();
   void refresh_local_array();
+  void refresh_vector();
   void check_timestep();
-  bigint count_intact() const;
+  void check_reach();
+  void report_fresh_bonds();
 };
 
 }    // namespace LAMMPS_NS

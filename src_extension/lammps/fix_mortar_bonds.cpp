@@ -6,7 +6,6 @@
 #include "bond_mortar.h"
 #include "domain.h"
 #include "error.h"
-#include "fix_mortar.h"
 #include "force.h"
 #include "memory.h"
 #include "modify.h"
@@ -60,11 +59,7 @@ void FixMortarBonds::fill_rows()
 {
   if (!force->bond || strcmp(force->bond_style, "mortar") != 0)
     error->all(FLERR, "fix {} needs bond_style mortar", id);
-  const BondMortar *bond = static_cast<BondMortar *>(force->bond);
-  const int ifix = modify->find_fix_by_style("^mortar$");
-  if (ifix < 0) error->all(FLERR, "fix {} needs fix mortar", id);
-  FixMortar *history = static_cast<FixMortar *>(modify->fix[ifix]);
-  history->sync_history();
+  BondMortar *bond = static_cast<BondMortar *>(force->bond);
 
   const int nlocal = atom->nlocal;
   int count = 0;
@@ -89,21 +84,16 @@ void FixMortarBonds::fill_rows()
         error->one(FLERR, "fix {}: bond atom {} of atom {} missing at step {}", id,
                    atom->bond_atom[i][m], tag[i], update->ntimestep);
       j = domain->closest_image(i, j);
-      const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1];
-      const double r = sqrt(dx * dx + dy * dy);
-      const double *h = history->history(i, m);
-      const bool seen = h[FixMortar::PARTNER] == static_cast<double>(tag[j]);
-      const double r0 = seen ? h[FixMortar::R0] : r;
-      const mortar::Springs k = bond->springs_of(type, i, j, r0);
-      double mid[3] = {x[i][0] + 0.5 * dx, x[i][1] + 0.5 * dy, x[i][2]};
+      const mortar::Result state = bond->state_of(i, m, j);
+      double mid[3] = {0.5 * (x[i][0] + x[j][0]), 0.5 * (x[i][1] + x[j][1]), x[i][2]};
       domain->remap(mid);
       double *row = rows[n++];
       row[0] = tag[i];
       row[1] = tag[j];
       row[2] = mid[0];
       row[3] = mid[1];
-      row[4] = k.kn * (r - r0);
-      row[5] = seen ? -k.ks * h[FixMortar::US] : 0.0;
+      row[4] = state.fn_elastic;
+      row[5] = state.fs_elastic;
       row[6] = type;
     }
   array_local = rows;

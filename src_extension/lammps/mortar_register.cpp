@@ -6,6 +6,7 @@
 #include "bond_mortar.h"
 #include "fix_mortar.h"
 #include "fix_mortar_bonds.h"
+#include "fix_mortar_history.h"
 #include "force.h"
 #include "lammps.h"
 #include "lammpsplugin.h"
@@ -38,7 +39,8 @@ extern "C" int mortar_register(void *lammps_handle)
   (*lmp->force->bond_map)["mortar"] = &create_bond_mortar;
   (*lmp->modify->fix_map)["mortar"] = &create_fix<FixMortar>;
   (*lmp->modify->fix_map)["MORTAR_BONDS"] = &create_fix<FixMortarBonds>;
-  return 3;
+  (*lmp->modify->fix_map)["MORTAR_HISTORY"] = &create_fix<FixMortarHistory>;
+  return 4;
 }
 
 extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
@@ -64,5 +66,10 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "MORTAR_BONDS";
   plugin.info = "local array of intact mortar bonds (created by fix mortar)";
   plugin.creator.v2 = &plugin_fix<FixMortarBonds>;
+  reg(&plugin, lmp);
+
+  plugin.name = "MORTAR_HISTORY";
+  plugin.info = "history of the mortar bonds (created by bond_style mortar and fix mortar)";
+  plugin.creator.v2 = &plugin_fix<FixMortarHistory>;
   reg(&plugin, lmp);
 }

@@ -178,6 +178,38 @@ inline Result evaluate_at(const Kinematics &q, double fraction, State &state, co
   return out;
 }
 
+// The bond's elastic forces and energy in its present state, without
+// advancing it (no velocities, no time step): what the bond reports between
+// steps (compute bond/local, bond listings).
+inline Result evaluate_static(double dx, double dy, double fraction, const State &state,
+                              const Springs &k, const Strength &s)
+{
+  Kinematics q;
+  q.dx = dx;
+  q.dy = dy;
+  State copy = state;
+  return evaluate_at<false>(q, fraction, copy, k, s, 0.0);
+}
+
+// Tangential displacement at the contact made by moving the centre-to-
+// centre vector d = x_j - x_i in a straight line from (x0, y0) to (x1, y1)
+// without rotating the discs: the integral of (d x d')/|d| along the path,
+// to which the law's per-step increments converge. For moves made between
+// runs (displace_atoms, set), which carry no velocities. With
+// e = d1 - d0, a s^2 + 2 b s + c = |d0 + s e|^2 and a c - b^2 = (d0 x e)^2:
+//   int_0^1 (d0 x e) / |d0 + s e| ds
+//     = (d0 x e) / sqrt(a) [asinh((a s + b) / |d0 x e|)]_0^1.
+inline double tangential_move(double x0, double y0, double x1, double y1)
+{
+  const double ex = x1 - x0, ey = y1 - y0;
+  const double cross = x0 * ey - y0 * ex;
+  const double a = ex * ex + ey * ey;
+  if (cross == 0.0 || a == 0.0) return 0.0;
+  const double b = x0 * ex + y0 * ey;
+  const double h = std::fabs(cross);
+  return cross / std::sqrt(a) * (std::asinh((a + b) / h) - std::asinh(b / h));
+}
+
 // One step of the law with the contact point from the radii in q.
 template <bool DAMPED = true>
 inline Result evaluate(const Kinematics &q, State &state, const Springs &k, const Strength &s,
