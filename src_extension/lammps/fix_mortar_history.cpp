@@ -65,7 +65,7 @@ FixMortarHistory *FixMortarHistory::instance(LAMMPS *lmp)
 
 int FixMortarHistory::setmask()
 {
-  return PRE_EXCHANGE | MIN_PRE_EXCHANGE | POST_RUN;
+  return PRE_EXCHANGE | MIN_PRE_EXCHANGE | POST_NEIGHBOR | POST_RUN;
 }
 
 /* Runs whose positions do not come from this history's time integration
@@ -289,6 +289,7 @@ void FixMortarHistory::setup_post_neighbor()
   fail_on_unusable_run();
   write_back();
   renumber_if_ids_changed();
+  apply_section();
   match_all();
   check_duplicates();
   apply_moves();
@@ -511,22 +512,18 @@ void FixMortarHistory::pack_section(double **rows) const
 }
 
 /* Lines of the section: first "counters <tension> <shear>", then one line
-   per bond as pack_section writes them. Every rank sees every line and
-   keeps those of its atoms. */
+   per bond as pack_section writes them. read_data reads fix sections
+   before the bonds (its first pass), so the lines are kept, on every rank,
+   until the next setup gives them to the bonds (apply_section). */
 
 void FixMortarHistory::read_section(int nlines, char *buf)
 {
-  ensure_capacity();
-  std::vector<int> owned(nlines, 0);
-  std::vector<std::string> lines(nlines);
-  std::vector<int> numbers(nlines, 0);
   for (int k = 0; k < nlines; k++) {
     char *next = strchr(buf, '\n');
     if (next) *next = '\0';
-    lines[k] = utils::trim(buf);
+    const std::string line = utils::trim(buf);
     buf = next ? next + 1 : buf + strlen(buf);
-    numbers[k] = ++section_line;
-    const std::string &line = lines[k];
+    section_line++;
     try {
       ValueTokenizer words(line);
       if (section_line == 1) {
@@ -535,46 +532,69 @@ void FixMortarHistory::read_section(int nlines, char *buf)
         broken_tension = words.next_bigint();
         broken_shear = words.next_bigint();
         positions_fresh = true;
-        owned[k] = 1;
         continue;
       }
-      const tagint id1 = words.next_tagint(), id2 = words.next_tagint();
-      double values[4];
-      for (double &v : values) v = words.next_double();
+      SectionEntry e;
+      e.line = section_line;
+      e.id1 = words.next_tagint();
+      e.id2 = words.next_tagint();
+      for (double &v : e.values) v = words.next_double();
       if (words.has_next()) throw TokenizerException("more than 6 values", "");
-      for (int pass = 0; pass < 2; pass++) {
-        const tagint owner_id = pass ? id2 : id1, partner = pass ? id1 : id2;
-        const int i = atom->map(owner_id);
-        if (i < 0 || i >= atom->nlocal) continue;
-        const int m = find_slot(i, partner);
-        if (m < 0) continue;
-        owned[k] = 1;
-        double *r = records_of(i) + m * F;
-        std::fill(r, r + F, 0.0);
-        if (values[0] > 0.0) {
-          const double sign = pass ? -1.0 : 1.0;
-          r[PARTNER] = static_cast<double>(partner);
-          r[R0] = values[0];
-          r[US] = values[1];
-          r[DX] = sign * values[2];
-          r[DY] = sign * values[3];
-        }
-        break;
-      }
+      section_entries.push_back(e);
     } catch (TokenizerException &e) {
       error->all(FLERR, "read_data: line {} of the MortarHistory section, '{}': expected "
                         "'id1 id2 r0 us dx dy' ({})", section_line, line, e.what());
     }
   }
-  std::vector<int> owners(nlines, 0);
-  MPI_Allreduce(owned.data(), owners.data(), nlines, MPI_INT, MPI_SUM, world);
-  for (int k = 0; k < nlines; k++)
-    if (owners[k] == 0)
-      error->all(FLERR, "read_data: line {} of the MortarHistory section, '{}', names a bond "
-                        "that is not in the Bonds of the data file; the section must come "
-                        "with the bonds it was written with", numbers[k], lines[k]);
   history_section_read = true;
-  store_.valid = false;
+}
+
+/* The records of the bonds read with a MortarHistory section. Every line
+   must find its bond on exactly one rank. */
+
+void FixMortarHistory::apply_section()
+{
+  int pending = section_entries.empty() ? 0 : 1, any = 0;
+  MPI_Allreduce(&pending, &any, 1, MPI_INT, MPI_MAX, world);
+  if (!any) return;
+  std::unordered_map<long long, std::vector<int>> by_atom;    // atom ID -> entries
+  const int n = static_cast<int>(section_entries.size());
+  for (int k = 0; k < n; k++) {
+    by_atom[section_entries[k].id1].push_back(k);
+    by_atom[section_entries[k].id2].push_back(k);
+  }
+  std::vector<int> used(n, 0), used_all(n, 0);
+  for (int i = 0; i < atom->nlocal; i++) {
+    const auto it = by_atom.find(atom->tag[i]);
+    if (it == by_atom.end()) continue;
+    for (int k : it->second) {
+      const SectionEntry &e = section_entries[k];
+      const bool owner_first = e.id1 == atom->tag[i];
+      const tagint partner = owner_first ? e.id2 : e.id1;
+      const int m = find_slot(i, partner);
+      if (m < 0) continue;
+      double *r = records_of(i) + m * F;
+      std::fill(r, r + F, 0.0);
+      used[k] = 1;
+      if (!(e.values[0] > 0.0)) continue;    // never seen by a run: stays new
+      const double sign = owner_first ? 1.0 : -1.0;
+      r[PARTNER] = static_cast<double>(partner);
+      r[R0] = e.values[0];
+      r[US] = e.values[1];
+      r[DX] = sign * e.values[2];
+      r[DY] = sign * e.values[3];
+    }
+  }
+  MPI_Allreduce(used.data(), used_all.data(), n, MPI_INT, MPI_SUM, world);
+  for (int k = 0; k < n; k++)
+    if (used_all[k] != 1)
+      error->all(FLERR, "read_data: line {} of the MortarHistory section ({} {} ...) names a "
+                        "bond that is {} in the bond lists; the section must come with the "
+                        "Bonds it was written with",
+                 section_entries[k].line, section_entries[k].id1, section_entries[k].id2,
+                 used_all[k] == 0 ? "not" : "twice");
+  section_entries.clear();
+  section_entries.shrink_to_fit();
 }
 
 double FixMortarHistory::memory_usage()

@@ -109,6 +109,12 @@ class FixMortarHistory : public Fix {
   bool positions_fresh; // DX, DY of the records match the current positions
   std::vector<double> scratch;
   int section_line;     // line of the data-file section being read (1-based)
+  struct SectionEntry {
+    int line;
+    tagint id1, id2;
+    double values[4];    // r0 us dx dy
+  };
+  std::vector<SectionEntry> section_entries;    // read, not yet given to the bonds
 
   int width() const { return 1 + capacity * F; }
   double *records_of(int i) { return records_[i] + 1; }
@@ -120,6 +126,7 @@ class FixMortarHistory : public Fix {
   void match_all();
   void check_duplicates();
   void apply_moves();
+  void apply_section();
   void fail_on_unusable_run() const;
 
  public:

@@ -267,6 +267,13 @@ def dump_by_id(path, index=-1):
     return {c: v[order] for c, v in cols.items()}
 
 
+def without_zero_masses(text):
+    """A data file written by write_data without its Masses section: stock
+    LAMMPS writes one of zeros for hybrid sphere bond (per-type masses that
+    are never set) and then refuses to read it back."""
+    return re.sub(r"\nMasses\n\n(\d+ \S+\n)+", "\n", text)
+
+
 def data_file_counts(path):
     """Header counts and number of lines in the Atoms/Bonds sections of a data file."""
     text = Path(path).read_text().splitlines()

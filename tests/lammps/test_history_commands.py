@@ -8,6 +8,8 @@ one command and compares the per-bond energies of compute bond/local (which
 calls bond_style mortar's single(), i.e. the law) before and after: a bond
 that lost its history would come back stress-free (energy 0 after `run 0`).
 """
+import re
+
 import numpy as np
 import pytest
 
@@ -70,9 +72,12 @@ def energies(path):
 
 
 def thermo_agrees(run, fix="m"):
-    """Thermo `bonds` and f_ID[1] (intact bonds) of every output line."""
-    assert np.array_equal(run.col("bonds"), run.col(f"f_{fix}[1]")), \
-        (run.col("bonds"), run.col(f"f_{fix}[1]"))
+    """Thermo `bonds` and f_ID[1] (intact bonds) on every output line that
+    has both."""
+    blocks = [b for b in run.thermo if f"f_{fix}[1]" in b]
+    assert blocks
+    for b in blocks:
+        assert np.array_equal(b["Bonds"], b[f"f_{fix}[1]"]), (b["Bonds"], b[f"f_{fix}[1]"])
 
 
 def assert_same_energies(before, after, keys=None):
@@ -114,11 +119,14 @@ def test_delete_bonds_remove_keeps_the_other_bonds(patch, wd):
     thermo_agrees(run)
 
 
+DELETED = {1, 2, 3, 9, 10}    # x < 2.2, y < 1 in the lattice (moves are < 0.2)
+
+
 def test_delete_atoms_with_bonds_keeps_the_other_bonds(patch, wd):
     run, after = run_after(patch, wd, "region corner block INF 2.2 INF 1.0 INF INF\n"
                                       "delete_atoms region corner bond yes\n")
     lost = set(patch["before"]) - set(after)
-    assert lost and all(min(k) <= 3 for k in lost)
+    assert lost and all(set(k) & DELETED for k in lost)
     assert_same_energies(patch["before"], after)
     thermo_agrees(run)
 
@@ -144,7 +152,7 @@ def test_reset_atom_ids_keeps_the_history(patch, wd):
                                       "delete_atoms region corner bond yes\n"
                                       "run 0\n"
                                       "reset_atom_ids\n")
-    kept = [e for k, e in patch["before"].items() if min(k) > 3]
+    kept = [e for k, e in patch["before"].items() if not set(k) & DELETED]
     assert sorted(after.values()) == pytest.approx(sorted(kept), rel=1e-9)
     thermo_agrees(run)
 
@@ -182,13 +190,15 @@ def test_write_data_read_data_round_trip(patch, wd):
     fix needs a box), the bonds carry on stressed and the counters too."""
     mt.run_lammps(patch_deck() + "fix m all mortar data yes\nwrite_data p2.data\n", wd,
                   files=patch["files"])
-    text = (wd / "p2.data").read_text()
-    assert "\nMortarHistory\n" in text and f"counters {patch['broken']}" in text
+    text = mt.without_zero_masses((wd / "p2.data").read_text())
+    (wd / "p2.data").write_text(text)
+    counters = re.search(r"\nMortarHistory\n\ncounters (\d+) (\d+)\n", text)
+    assert counters and int(counters[1]) + int(counters[2]) == patch["broken"]
     deck = (mt.header() +
             f"region          box block -3 {NX + 3} -3 {NY + 3} -0.5 0.5\n"
-            "create_box      1 box bond/types 1 extra/bond/per/atom 8\n"
+            "create_box      1 box bond/types 1 extra/bond/per/atom 8\n" + STYLES +
             "fix             m all mortar\n"
-            "read_data       p2.data add append fix m NULL MortarHistory\n" + STYLES +
+            "read_data       p2.data add append fix m NULL MortarHistory\n" +
             COMMON.format(fix="m") + dump_energies("after"))
     run = mt.run_lammps(deck, wd, name="in.data", logname="log2.lammps")
     assert_same_energies(patch["before"], energies(wd / "after.bonds"))
@@ -198,7 +208,10 @@ def test_write_data_read_data_round_trip(patch, wd):
 
 def test_read_data_without_history_warns(patch, wd):
     mt.run_lammps(patch_deck() + "write_data p2.data\n", wd, files=patch["files"])
-    deck = mt.header() + "read_data p2.data\n" + STYLES + "fix m all mortar\n" + \
+    text = mt.without_zero_masses((wd / "p2.data").read_text())
+    assert "MortarHistory" not in text    # only with `fix ... mortar data yes`
+    (wd / "p2.data").write_text(text)
+    deck = mt.header() + "bond_style mortar\npair_style zero 2.0\nread_data p2.data\n" + STYLES + "fix m all mortar\n" + \
         COMMON.format(fix="m") + "run 0\n"
     run = mt.run_lammps(deck, wd, name="in.data", logname="log2.lammps")
     assert [w for w in run.warnings() if "start stress-free" in w]
@@ -273,10 +286,15 @@ def test_bond_coeff_change_applies_with_run_pre_no(wd):
     deck, files = two_discs_deck("group two id 2\ndisplace_atoms two move 0.01 0 0\n")
     deck = deck.replace("bond_coeff      1 kn 100 ks 50.0",
                         "bond_coeff      1 kn 100 ks 50 damp 0.1")
-    deck += "bond_coeff 1 kn 400 ks 50 damp 0.1\nrun 0 pre no\n"
+    deck = deck.replace("thermo_style    custom step ebond", "variable fx2 equal fx[2]\n"
+                        "thermo_style    custom step ebond v_fx2")
+    # `pre no`: no setup, the first step computes with the new coefficients
+    # (no integrator: the discs stay where they are)
+    deck += "bond_coeff 1 kn 400 ks 50 damp 0.1\nthermo 1\nrun 1 pre no\n"
     run = mt.run_lammps(deck, wd, files=files)
-    e = run.col("ebond")
-    assert e[-1] == pytest.approx(4.0 * e[-2], rel=1e-9)
+    f = run.col("v_fx2")
+    assert f[-2] == pytest.approx(-100 * 0.01, rel=1e-9)
+    assert f[-1] == pytest.approx(-400 * 0.01, rel=1e-9)
 
 
 def test_extract_fix_vector_on_rank_0_alone(wd):
@@ -285,16 +303,15 @@ def test_extract_fix_vector_on_rank_0_alone(wd):
     files, nbonds = patch_files()
     script = wd / "probe.py"
     script.write_text(f"""
-import ctypes, sys
-from mpi4py import MPI
+import ctypes
 from lammps import lammps
 lmp = lammps(cmdargs=["-log", "none", "-screen", "none"])
 ctypes.CDLL({str(mt.LIB)!r}).mortar_register(lmp.lmp)
 lmp.file("in.deck")
-if MPI.COMM_WORLD.Get_rank() == 0:
+if lmp.extract_setting("world_rank") == 0:
     values = [lmp.extract_fix("m", 0, 1, k) for k in range(6)]
     print("VECTOR", *values, flush=True)
-lmp.close()
+lmp.finalize()
 """)
     (wd / "in.deck").write_text(patch_deck())
     for name, text in files.items():
@@ -310,14 +327,15 @@ lmp.close()
     assert broken > 0 and intact + broken == nbonds
 
 
-def test_short_comm_cutoff_warns_once(wd):
+def test_short_comm_cutoff_warns_once_per_run(wd):
+    # shrink-wrapped box: LAMMPS redoes its comm setup at every reneighbouring
+    # and used to repeat its bond-length warning there
     files, _ = patch_files()
-    deck = patch_deck().replace("comm_modify     vel yes", "comm_modify     vel yes cutoff 1.05")
-    deck = deck.replace("neigh_modify", "#") + "neigh_modify every 1 delay 0 check no\nrun 300\n"
-    run = mt.run_lammps(deck.replace(mt.header(), mt.header(comm_cutoff=1.05)), wd, files=files,
-                        check=False)
-    text = run.log
+    deck = patch_deck().replace(mt.header(), mt.header(boundary="s s p", comm_cutoff=1.05))
+    deck = deck.replace("pair_style      zero 2.0", "pair_style      zero 0.5")
+    deck += "neigh_modify every 1 delay 0 check no\nrun 300\n"
+    run = mt.run_lammps(deck, wd, files=files, check=False)
     ours = [w for w in run.warnings() if "beyond the ghost cutoff" in w]
-    stock = [w for w in run.warnings() if "Communication cutoff" in w]
-    runs = text.count("Loop time")
-    assert ours and len(ours) <= runs and len(stock) <= runs, (len(ours), len(stock), runs)
+    stock = [w for w in run.warnings() if "shorter than a bond" in w]
+    runs = run.log.count("Loop time")
+    assert runs == 3 and len(ours) == runs and len(stock) <= runs, (len(ours), len(stock), runs)

@@ -12,7 +12,6 @@ Two kinds of checks:
   the trajectory of the uninterrupted `run 3000` (positions to ~1e-10), the
   same broken bonds (log), the same counters.
 """
-import re
 
 import numpy as np
 import pytest
@@ -152,10 +151,7 @@ fix             2 all enforce2d
 thermo_style    custom step bonds f_m[1] f_m[2]
 run             0
 """
-    # stock LAMMPS writes a 'Masses' section of zeros for hybrid sphere bond
-    # (per-type masses that are never set) and then refuses to read it back
-    text = (wd / "after.data").read_text()
-    text = re.sub(r"\nMasses\n\n(\d+ \S+\n)+", "\n", text)
+    text = mt.without_zero_masses((wd / "after.data").read_text())
     run2 = mt.run_lammps(deck2, wd / "reread", files={"after.data": text})
     assert run2.last("bonds") == nb and run2.last("f_m[1]") == nb and run2.last("f_m[2]") == 0
 
