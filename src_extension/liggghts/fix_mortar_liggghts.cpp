@@ -1,6 +1,7 @@
 /* fix mortar for LIGGGHTS: see fix_mortar_liggghts.h and docs/liggghts.md. */
 
 #include "fix_mortar_liggghts.h"
+#include "mortar_timestep.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -226,13 +227,13 @@ static bool parse_number(const char *text, double &out)
   return end != text && *end == '\0';
 }
 
-/* bond_coeff N keyword value ...  (the keywords of LAMMPS's bond_coeff mortar) */
+/* bond_coeff N keyword value ...  (the keywords of LAMMPS's bond_coeff
+   mortar, parsed and validated by mortar_coeff.h) */
 
 void FixMortar::parse_bond_coeff(int narg, char **arg)
 {
-  if (narg < 3 || narg % 2 == 0)
-    fail_all(format("fix_modify %s bond_coeff: expected 'N keyword value ...', got %d arguments",
-                    id, narg));
+  const std::string where = format("fix_modify %s bond_coeff", id);
+  if (narg < 1) fail_all(where + ": expected 'N keyword value ...'");
   // N, *, M*, *N or M*N, as bond_coeff takes it
   int ilo = -1, ihi = -1;
   {
@@ -253,61 +254,13 @@ void FixMortar::parse_bond_coeff(int narg, char **arg)
   if (ilo < 1 || ihi > nbondtypes || ilo > ihi)
     fail_all(format("fix_modify %s bond_coeff: bond type '%s' is not in 1..%d (set the number "
                     "of types with the fix's bondtypes keyword)", id, arg[0], nbondtypes));
-
-  double kn = -1, ks = -1, vp = -1, vs = -1, damp = 0.0;
-  mortar::Strength s;
-  for (int iarg = 1; iarg < narg; iarg += 2) {
-    const char *key = arg[iarg], *val = arg[iarg + 1];
-    double v = 0.0;
-    const bool is_inf = strcmp(val, "inf") == 0 || strcmp(val, "INF") == 0;
-    const bool numeric = is_inf || parse_number(val, v);
-    if (is_inf) v = mortar::kInfinity;
-    if (!numeric)
-      fail_all(format("fix_modify %s bond_coeff: value of %s must be a number, got '%s'", id, key,
-                      val));
-    const bool positive = v > 0.0 && std::isfinite(v);
-    if (strcmp(key, "kn") == 0 || strcmp(key, "ks") == 0 || strcmp(key, "vp") == 0 ||
-        strcmp(key, "vs") == 0) {
-      if (!positive)
-        fail_all(format("fix_modify %s bond_coeff: %s must be a finite number > 0, got %s", id,
-                        key, val));
-      (strcmp(key, "kn") == 0 ? kn : strcmp(key, "ks") == 0 ? ks : strcmp(key, "vp") == 0 ? vp : vs) = v;
-    } else if (strcmp(key, "tension") == 0 || strcmp(key, "cohesion") == 0) {
-      if (!(v >= 0.0))
-        fail_all(format("fix_modify %s bond_coeff: %s must be >= 0 or inf, got %s", id, key, val));
-      (strcmp(key, "tension") == 0 ? s.tension : s.cohesion) = v;
-    } else if (strcmp(key, "friction") == 0 || strcmp(key, "damp") == 0) {
-      if (!(v >= 0.0) || !std::isfinite(v))
-        fail_all(format("fix_modify %s bond_coeff: %s must be a finite number >= 0, got %s", id,
-                        key, val));
-      (strcmp(key, "friction") == 0 ? s.friction : damp) = v;
-    } else
-      fail_all(format("fix_modify %s bond_coeff: unknown keyword '%s' (expected kn ks vp vs "
-                      "tension cohesion friction damp)", id, key));
+  Coeff c;
+  try {
+    c = mortar::parse_bond_coeff(std::vector<std::string>(arg + 1, arg + narg), where);
+  } catch (mortar::InputError &e) {
+    fail_all(e.what());
   }
-  const bool springs = kn > 0 || ks > 0;
-  const bool speeds = vp > 0 || vs > 0;
-  if (springs && speeds)
-    fail_all(format("fix_modify %s bond_coeff: give either 'kn K ks K' or 'vp V vs V', not both",
-                    id));
-  if (springs && (kn < 0 || ks < 0))
-    fail_all(format("fix_modify %s bond_coeff: kn and ks must be given together", id));
-  if (speeds && (vp < 0 || vs < 0))
-    fail_all(format("fix_modify %s bond_coeff: vp and vs must be given together", id));
-  if (!springs && !speeds)
-    fail_all(format("fix_modify %s bond_coeff: a stiffness pair is required: 'kn K ks K' or "
-                    "'vp V vs V'", id));
-  for (int t = ilo; t <= ihi; t++) {
-    Coeff &c = coeff[t];
-    c.set = true;
-    c.speeds = speeds;
-    c.kn = springs ? kn : 0.0;
-    c.ks = springs ? ks : 0.0;
-    c.vp = speeds ? vp : 0.0;
-    c.vs = speeds ? vs : 0.0;
-    c.damp = damp;
-    c.strength = s;
-  }
+  for (int t = ilo; t <= ihi; t++) coeff[t] = c;
 }
 
 /* create_bonds many G1 G2 type rmin rmax (as LAMMPS's create_bonds many),
@@ -578,20 +531,7 @@ void FixMortar::refresh_springs()
 
 mortar::Springs FixMortar::springs_of(int type, double mi, double mj, double r0) const
 {
-  const Coeff &c = coeff[type];
-  mortar::Springs k;
-  if (c.speeds) {
-    k.kn = mortar::stiffness_from_speed(c.vp, mi, mj, r0);
-    k.ks = mortar::stiffness_from_speed(c.vs, mi, mj, r0);
-  } else {
-    k.kn = c.kn;
-    k.ks = c.ks;
-  }
-  if (c.damp > 0.0) {
-    k.cn = mortar::dashpot(c.damp, k.kn, mi, mj);
-    k.cs = mortar::dashpot(c.damp, k.ks, mi, mj);
-  }
-  return k;
+  return mortar::springs_for(coeff[type], mi, mj, r0);
 }
 
 void FixMortar::compute_bonds(bool setup_call, int vflag)
@@ -825,7 +765,7 @@ double FixMortar::critical_timestep()
     }
   double all = 0.0;
   MPI_Allreduce(&omega2, &all, 1, MPI_DOUBLE, MPI_MAX, world);
-  return all > 0.0 ? 2.0 / sqrt(all) : std::numeric_limits<double>::infinity();
+  return mortar::critical_timestep_of(all);
 }
 
 void FixMortar::check_timestep()
@@ -843,19 +783,16 @@ void FixMortar::check_timestep()
 
   const double dt = update->dt;
   const bigint intact = count_intact();
-  std::string msg = format("fix %s mortar: %lld intact bonds, %lld broken; dt = %.6g, critical "
-                           "dt (stiffest bond, rotations included) = %.6g",
-                           id, (long long) intact, (long long) (broken_tension + broken_shear), dt,
-                           dtc);
-  if (vpmax > 0.0) msg += format(", seed eq. (3) Dmin/Vp = %.6g", dmin_all / vpmax);
+  std::string msg = mortar::timestep_report(id, static_cast<long long>(intact),
+                                            static_cast<long long>(broken_tension + broken_shear),
+                                            dt, dtc);
+  if (vpmax > 0.0) msg += mortar::seed_bound_text(dmin_all / vpmax);
   // decks that loop over short runs (LIGGGHTS has no fix halt) would repeat
   // the same line at every setup: print it when it changes
   if (msg != last_setup_message) message(msg);
   last_setup_message = msg;
   if (dtcheck == DtCheck::off || !(dt > dtc)) return;
-  const std::string problem =
-      format("fix %s mortar: timestep %.6g exceeds the critical time step %.6g of the bond "
-             "network (ratio %.3g); reduce the timestep", id, dt, dtc, dt / dtc);
+  const std::string problem = mortar::timestep_problem(id, dt, dtc);
   if (dtcheck == DtCheck::error) fail_all(problem);
   if (comm->me == 0) error->warning(FLERR, problem.c_str());
 }
@@ -972,10 +909,9 @@ void FixMortar::write_restart(FILE *fp)
   list.push_back(static_cast<double>(broken_tension));
   list.push_back(static_cast<double>(broken_shear));
   for (int t = 1; t <= nbondtypes; t++) {
-    const Coeff &c = coeff[t];
-    const double row[10] = {c.set ? 1.0 : 0.0, c.speeds ? 1.0 : 0.0, c.kn, c.ks, c.vp, c.vs,
-                            c.damp, c.strength.tension, c.strength.cohesion, c.strength.friction};
-    list.insert(list.end(), row, row + 10);
+    double row[mortar::kCoeffDoubles];
+    mortar::pack_coeff(coeff[t], row);
+    list.insert(list.end(), row, row + mortar::kCoeffDoubles);
   }
   const int size = static_cast<int>(list.size() * sizeof(double));
   fwrite(&size, sizeof(int), 1, fp);
@@ -995,20 +931,8 @@ void FixMortar::restart(char *buf)
   const int slots = static_cast<int>(list[2]);
   broken_tension = static_cast<bigint>(list[3]);
   broken_shear = static_cast<bigint>(list[4]);
-  for (int t = 1; t <= nbondtypes; t++) {
-    const double *row = list + 5 + 10 * (t - 1);
-    Coeff &c = coeff[t];
-    c.set = row[0] != 0.0;
-    c.speeds = row[1] != 0.0;
-    c.kn = row[2];
-    c.ks = row[3];
-    c.vp = row[4];
-    c.vs = row[5];
-    c.damp = row[6];
-    c.strength.tension = row[7];
-    c.strength.cohesion = row[8];
-    c.strength.friction = row[9];
-  }
+  for (int t = 1; t <= nbondtypes; t++)
+    coeff[t] = mortar::unpack_coeff(list + 5 + mortar::kCoeffDoubles * (t - 1));
   if (slots > maxbond) grow_slots(slots);
 }
 

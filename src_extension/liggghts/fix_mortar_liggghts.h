@@ -22,6 +22,7 @@
 
 #include "fix.h"
 #include "mortar_breaks.h"
+#include "mortar_coeff.h"
 #include "mortar_law.h"
 
 #include <cstdio>
@@ -41,13 +42,9 @@ class FixMortar : public LAMMPS_NS::Fix {
   enum { PARTNER = 0, TYPE = 1, R0 = 2, US = 3, KN = 4, KS = 5, CN = 6, CS = 7, NSLOT = 8 };
   enum class DtCheck { off, warn, error };
 
-  // Coefficients of one bond type (the keywords of LAMMPS's bond_coeff mortar).
-  struct Coeff {
-    bool set = false;
-    bool speeds = false;      // given as vp/vs (per-bond springs) instead of kn/ks
-    double kn = 0, ks = 0, vp = 0, vs = 0, damp = 0;
-    mortar::Strength strength;
-  };
+  // Coefficients of one bond type: the keywords of LAMMPS's bond_coeff
+  // mortar, parsed by the shared code (mortar_coeff.h).
+  using Coeff = mortar::BondCoeff;
 
   FixMortar(LAMMPS_NS::LAMMPS *, int, char **);
   ~FixMortar();

@@ -54,6 +54,7 @@ thermo_modify   norm no format float %.17g lost/bond ignore
 def dump_energies(name):
     """Deck lines that write the per-bond energies of the current state."""
     return (f"dump            E{name} all local 1 {name}.bonds c_pl[1] c_pl[2] c_bl[1] c_bl[2]\n"
+            f"dump_modify     E{name} format float %.17g\n"
             "run             0\n"
             f"undump          E{name}\n")
 
@@ -339,3 +340,29 @@ def test_short_comm_cutoff_warns_once_per_run(wd):
     stock = [w for w in run.warnings() if "shorter than a bond" in w]
     runs = run.log.count("Loop time")
     assert runs == 3 and len(ours) == runs and len(stock) <= runs, (len(ours), len(stock), runs)
+
+
+def test_single_agrees_with_compute(patch, wd):
+    """compute bond/local (single()) and fix mortar's bond listing report the
+    law's state as the force loop computes it: their energies add up to
+    thermo ebond, their normal forces agree bond by bond, on 1 and 2 ranks."""
+    listing = ("fix             m all mortar log b.log bonds 1\n"
+               "compute         blf all bond/local engpot force\n"
+               "dump            F all local 1 forces.bonds c_pl[1] c_pl[2] c_blf[1] c_blf[2]\n"
+               "dump            L all local 1 listing.bonds f_m_bonds[1] f_m_bonds[2] "
+               "f_m_bonds[5] f_m_bonds[6]\n"
+               "dump_modify     F format float %.17g\n"
+               "dump_modify     L format float %.17g\n"
+               "run             0\n")
+    for np_ in (1, 2):
+        run = mt.run_lammps(patch_deck() + listing, wd / f"np{np_}", files=patch["files"],
+                            np_=np_)
+        forces = mt.parse_dump(wd / f"np{np_}" / "forces.bonds")[-1]["data"]
+        listed = mt.parse_dump(wd / f"np{np_}" / "listing.bonds")[-1]["data"]
+        assert forces[:, 2].sum() == pytest.approx(run.last("ebond"), rel=1e-12)
+        assert len(forces) == len(listed) == len(patch["before"])
+        by_pair = {tuple(sorted(r[:2].astype(int))): r for r in listed}
+        for a, b, _, f in forces:
+            fn = by_pair[tuple(sorted((int(a), int(b))))][2]
+            # bond/local's force is -dE/dr: the normal spring's -fn
+            assert f == pytest.approx(-fn, rel=1e-12, abs=1e-15)

@@ -310,6 +310,7 @@ ERRORS = [
      "fix_modify m create_bonds many all all 2 0 1.5\nfix_modify m bond_coeff 2* kn 5 ks 3 "
      "vp 1 vs 1", "not both"),
     ("fix m all mortar\nfix_modify m bond_coeff 1 kn 5 ks 3 stiff 2", "unknown keyword 'stiff'"),
+    ("fix m all mortar\nfix_modify m bond_coeff 1 kn 1000 kn 5 ks 3", "keyword 'kn' is given twice"),
     ("fix m all mortar\nfix_modify m create_bonds many all nogroup 1 0 1",
      "no group 'nogroup'"),
     ("fix m all mortar\nfix_modify m create_bonds many all all 3 0 1",
