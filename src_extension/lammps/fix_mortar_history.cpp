@@ -274,6 +274,11 @@ void FixMortarHistory::min_pre_exchange()
 
 void FixMortarHistory::post_run()
 {
+  // Ghost positions are as of the last force computation; a fix that
+  // changed the box since (fix deform at end_of_step) left the periodic
+  // images behind. The next setup measures moves against ghosts made with
+  // the current box, so refresh them first.
+  comm->forward_comm();
   write_back_impl(true);
   positions_fresh = store_.valid;
   compact();
@@ -410,12 +415,7 @@ int FixMortarHistory::unpack_exchange(int nlocal, double *buf)
 
 int FixMortarHistory::pack_restart(int i, double *buf)
 {
-  // A restart written during a run: the records and positions of this step
-  // (once, at the first atom).
-  if (update->whichflag != 0 && store_.valid && (advanced || !positions_fresh)) {
-    write_back_impl(true);
-    positions_fresh = true;
-  }
+  write_back();    // a restart written during a run: the records of this step
   buf[0] = width() + 1;    // other fixes skip this record by its length
   std::copy(records_[i], records_[i] + width(), buf + 1);
   return width() + 1;
@@ -452,8 +452,11 @@ int FixMortarHistory::maxsize_restart()
 void FixMortarHistory::write_restart(FILE *fp)
 {
   if (comm->me != 0) return;
+  // Between runs the records' DX, DY are those of the current positions; a
+  // restart written during a run continues without a move to measure.
+  const bool fresh = update->whichflag == 0 && positions_fresh;
   const double values[3] = {static_cast<double>(broken_tension),
-                            static_cast<double>(broken_shear), 1.0};
+                            static_cast<double>(broken_shear), fresh ? 1.0 : 0.0};
   const int size = sizeof(values);
   fwrite(&size, sizeof(int), 1, fp);
   fwrite(values, sizeof(double), 3, fp);

@@ -120,12 +120,15 @@ def test_delete_bonds_remove_keeps_the_other_bonds(patch, wd):
     thermo_agrees(run)
 
 
-DELETED = {1, 2, 3, 9, 10}    # x < 2.2, y < 1 in the lattice (moves are < 0.2)
+# a column of the odd rows (x = 3.5 in the lattice; moves are < 0.2): their
+# lower-ID neighbours lose a bond from the middle of their bond lists, and
+# LAMMPS moves the last bond into the freed slot
+DELETE_REGION = "region column block 3.3 3.7 INF INF INF INF\n"
+DELETED = {12, 28, 44}
 
 
 def test_delete_atoms_with_bonds_keeps_the_other_bonds(patch, wd):
-    run, after = run_after(patch, wd, "region corner block INF 2.2 INF 1.0 INF INF\n"
-                                      "delete_atoms region corner bond yes\n")
+    run, after = run_after(patch, wd, DELETE_REGION + "delete_atoms region column bond yes\n")
     lost = set(patch["before"]) - set(after)
     assert lost and all(set(k) & DELETED for k in lost)
     assert_same_energies(patch["before"], after)
@@ -149,10 +152,8 @@ def test_delete_bonds_undo_restores_the_turned_off_bonds(patch, wd):
 
 def test_reset_atom_ids_keeps_the_history(patch, wd):
     # deleting atoms leaves gaps in the IDs; reset_atom_ids renumbers all
-    run, after = run_after(patch, wd, "region corner block INF 2.2 INF 1.0 INF INF\n"
-                                      "delete_atoms region corner bond yes\n"
-                                      "run 0\n"
-                                      "reset_atom_ids\n")
+    run, after = run_after(patch, wd, DELETE_REGION + "delete_atoms region column bond yes\n"
+                                      "run 0\nreset_atom_ids\n")
     kept = [e for k, e in patch["before"].items() if not set(k) & DELETED]
     assert sorted(after.values()) == pytest.approx(sorted(kept), rel=1e-9)
     thermo_agrees(run)
