@@ -17,6 +17,7 @@ from .bonddump import BreakSet, SHEAR, TENSION
 from .datafile import Topology
 from .dumpfile import Box
 from .errors import AnalysisError
+from .network import match_breaks
 
 
 def crack_angle(dx: np.ndarray, dy: np.ndarray) -> np.ndarray:
@@ -81,6 +82,7 @@ def crack_set(topology: Topology, breaks: BreakSet, frame_positions=None,
     at or before its break (frames read one at a time, only those needed);
     breaks before the first frame, or without frames, use the topology's
     positions."""
+    match_breaks(topology, breaks)
     n = len(breaks)
     dx = np.zeros(n)
     dy = np.zeros(n)

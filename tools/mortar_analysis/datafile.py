@@ -116,6 +116,23 @@ class Topology:
         return k
 
 
+def check_finite_xy(xy: np.ndarray, ids: np.ndarray, path: str | Path,
+                    lines: np.ndarray | int, where: str) -> None:
+    """AnalysisError naming the file, the line, `where` (e.g. "in the frame
+    at step 100") and the atom id of the first non-finite coordinate of
+    `xy` (rows in file order; `lines`: the line of each row, or one line
+    for all)."""
+    bad = ~np.isfinite(xy)
+    if not bad.any():
+        return
+    row, axis = np.argwhere(bad)[0]
+    line = int(lines if np.isscalar(lines) else np.asarray(lines)[row])
+    nbad = int(np.count_nonzero(bad.any(axis=1)))
+    raise AnalysisError(f"the coordinates of atom {int(ids[row])} {where} are not finite: "
+                        f"{'xy'[axis]} = {float(xy[row, axis])} ({nbad} atom(s) with a non-finite "
+                        f"coordinate; the run probably became unstable)", path, line)
+
+
 def pair_keys(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """One int64 per unordered pair of atom ids."""
     lo = np.minimum(a, b).astype(np.int64)
@@ -222,6 +239,8 @@ def read_data(path: str | Path, atom_style: str | None = None,
                             path, a_rows[0][0])
     c = {name: arr[:, k] for k, name in enumerate(cols)}
     ids = c["id"].astype(np.int64)
+    check_finite_xy(np.column_stack([c["x"], c["y"]]), ids, path,
+                    np.array([ln for ln, _ in a_rows]), "in the Atoms section")
     order = np.argsort(ids, kind="stable")
     if np.any(np.diff(ids[order]) == 0):
         dup = ids[order][np.flatnonzero(np.diff(ids[order]) == 0)[0]]
@@ -329,6 +348,8 @@ def topology_from_dumps(atoms: FrameInfo, bonds: FrameInfo | None,
     ids = ids[order]
     types = col["type"].astype(np.int64)[order] if "type" in col else np.ones(len(ids), np.int64)
     xy = _xy(col, atoms)
+    check_finite_xy(xy, col["id"], atoms.path, atoms.data_line + np.arange(len(xy)),
+                    f"in the frame at step {atoms.step}")
     pos = xy[order]
     radius = mass = None
     if "radius" in col:

@@ -484,6 +484,20 @@ def read_rows(info: FrameInfo) -> np.ndarray:
     return arr
 
 
+_NONFINITE = (b"nan", b"inf", b"NaN", b"Inf", b"NAN", b"INF")
+
+
+def may_hold_nonfinite(info: FrameInfo) -> bool:
+    """True when the rows of a frame contain the text of a NaN or an
+    infinity (a cheap search of the bytes; nothing is converted)."""
+    if info.count == 0:
+        return False
+    with open(info.path, "rb") as f:
+        f.seek(info.data_offset)
+        buf = f.read(info.data_size)
+    return any(word in buf for word in _NONFINITE)
+
+
 def read_columns(info: FrameInfo) -> dict[str, np.ndarray]:
     """{column name: 1D array} of one frame."""
     arr = read_rows(info)

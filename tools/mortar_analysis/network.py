@@ -27,36 +27,57 @@ class BondState:
         return len(self.pairs)
 
 
-def intact_mask(topology: Topology, breaks: BreakSet, step: int) -> np.ndarray:
-    """Boolean mask over topology.bonds: not broken at or before `step`.
+def match_breaks(topology: Topology, breaks: BreakSet) -> np.ndarray:
+    """The one check of breaks against a topology (``summary``, ``cracks``,
+    the stage pictures and fragments all go through it): the index in
+    topology.bonds of each break's bond, -1 for a break the topology has no
+    bond for that happened at or before its timestep T (before the file was
+    written; a break at step T itself may come either side of a write_data
+    at T).
 
-    A break at or before the topology's own timestep T whose bond is not in
-    the topology had happened before the file was written and is ignored
-    (a break at step T itself may come either side of a write_data at T).
-    A later break of a bond the topology does not have is an error: the
-    files do not belong together."""
-    keys = pair_keys(topology.bonds[:, 0], topology.bonds[:, 1])   # sorted
-    sel = breaks.step <= step
-    kb = pair_keys(breaks.id1[sel], breaks.id2[sel])
-    mask = np.ones(len(keys), dtype=bool)
+    AnalysisError, naming the breakage log, the bond and the step, when a
+    break names an atom the topology does not have, or when a break after T
+    is not one of its bonds: the files do not belong together."""
+    kb = pair_keys(breaks.id1, breaks.id2)
     if len(kb) == 0:
-        return mask
+        return np.empty(0, np.int64)
+    atoms = topology.ids
+    for ids in (breaks.id1, breaks.id2):
+        k = np.clip(np.searchsorted(atoms, ids), 0, max(len(atoms) - 1, 0))
+        unknown = atoms[k] != ids if len(atoms) else np.ones(len(ids), bool)
+        if np.any(unknown):
+            r = int(np.argmax(unknown))
+            raise AnalysisError(
+                f"the break of bond {int(breaks.id1[r])}-{int(breaks.id2[r])} at step "
+                f"{int(breaks.step[r])}: atom id {int(ids[r])} is not an atom of "
+                f"{topology.source} ({int(np.sum(unknown))} such breaks): breakage log and "
+                f"topology do not belong together", breaks.label)
+    keys = pair_keys(topology.bonds[:, 0], topology.bonds[:, 1])   # sorted
     if len(keys) == 0:
         pos = np.zeros(len(kb), np.int64)
         found = np.zeros(len(kb), bool)
     else:
         pos = np.clip(np.searchsorted(keys, kb), 0, len(keys) - 1)
         found = keys[pos] == kb
-    late = breaks.step[sel] > topology.timestep
-    bad = ~found & late
+    bad = ~found & (breaks.step > topology.timestep)
     if np.any(bad):
         k = int(np.argmax(bad))
+        hint = (" (the topology has no bonds: give the data file, --data, or the bond dump, "
+                "--bonds)" if len(keys) == 0 else "")
         raise AnalysisError(
-            f"the break of bond {int(breaks.id1[sel][k])}-{int(breaks.id2[sel][k])} at step "
-            f"{int(breaks.step[sel][k])} is not a bond of {topology.source} "
+            f"the break of bond {int(breaks.id1[k])}-{int(breaks.id2[k])} at step "
+            f"{int(breaks.step[k])} is not a bond of {topology.source} "
             f"({int(np.sum(bad))} such breaks): breakage log and topology do not belong "
-            f"together", breaks.label)
-    mask[pos[found]] = False
+            f"together{hint}", breaks.label)
+    return np.where(found, pos, -1)
+
+
+def intact_mask(topology: Topology, breaks: BreakSet, step: int) -> np.ndarray:
+    """Boolean mask over topology.bonds: not broken at or before `step`
+    (those breaks checked by :func:`match_breaks`)."""
+    where = match_breaks(topology, breaks.upto(step))
+    mask = np.ones(len(topology.bonds), dtype=bool)
+    mask[where[where >= 0]] = False
     return mask
 
 

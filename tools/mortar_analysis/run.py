@@ -12,7 +12,7 @@ from .datafile import Topology, pair_keys, read_data, topology_from_dumps
 from .dumpfile import DumpIndex, FrameInfo
 from .errors import AnalysisError
 from .network import BondState, find_fragments, Fragments, intact_mask, state_from_breaks
-from .trajectory import AtomTrajectory, Snapshot
+from .trajectory import AtomTrajectory, Snapshot, check_coordinates
 
 
 @dataclass
@@ -59,7 +59,9 @@ class Run:
         if self._atom_index is None:
             if not self.files.dumps:
                 raise AnalysisError("this needs the atom dump (--dump FILE ...)")
-            self._atom_index = DumpIndex.scan(self.files.dumps, "atom dump", kind="ATOMS")
+            index = DumpIndex.scan(self.files.dumps, "atom dump", kind="ATOMS")
+            check_coordinates(index, self.files.coords)
+            self._atom_index = index
             if self._atom_index.duplicates:
                 self.warn(f"{self._atom_index.label}: {self._atom_index.duplicates} frames repeat "
                           f"a step; the last of each is used")

@@ -24,8 +24,8 @@ from typing import Iterable, Iterator, Sequence
 
 import numpy as np
 
-from .datafile import Topology, _xy, import_mdanalysis
-from .dumpfile import Box, DumpIndex, FrameInfo, read_columns
+from .datafile import Topology, _xy, check_finite_xy, import_mdanalysis
+from .dumpfile import Box, DumpIndex, FrameInfo, may_hold_nonfinite, read_columns
 from .errors import AnalysisError
 
 ENGINES = ("native", "mdanalysis")
@@ -52,6 +52,21 @@ class Snapshot:
     @property
     def box(self) -> Box | None:
         return self.info.box
+
+
+def check_coordinates(index: DumpIndex, coords: str = "auto") -> None:
+    """Every frame of an atom dump has finite coordinates, or AnalysisError
+    naming the file, the line, the step and the atom. Only frames whose
+    text holds 'nan' or 'inf' are converted (one pass over the bytes)."""
+    for info in index.frames:
+        if may_hold_nonfinite(info):
+            col = read_columns(info)
+            if "id" not in col:
+                raise AnalysisError("the atom dump has no 'id' column", info.path,
+                                    info.data_line - 1)
+            check_finite_xy(_xy(col, info, coords), col["id"], info.path,
+                            info.data_line + np.arange(info.count),
+                            f"in the frame at step {info.step}")
 
 
 def progress_bar(iterable: Iterable, total: int | None, desc: str, enabled: bool | None):
@@ -150,7 +165,10 @@ class AtomTrajectory:
         ids = ids[order]
         types = col["type"].astype(np.int64)[order] if "type" in col else None
         self._check_ids(info, ids, types)
-        pos = _xy(col, info, self.coords)[order]
+        xy = _xy(col, info, self.coords)
+        check_finite_xy(xy, col["id"], info.path, info.data_line + np.arange(len(xy)),
+                        f"in the frame at step {info.step}")
+        pos = xy[order]
         vel = None
         if "vx" in col and "vy" in col:
             vel = np.column_stack([col["vx"], col["vy"]])[order]
@@ -210,6 +228,7 @@ class AtomTrajectory:
         ids = np.sort(np.asarray(u.atoms.ids, dtype=np.int64))
         self._check_ids(info, ids, None)
         pos = np.asarray(ts.positions[:, :2], dtype=np.float64)
+        check_finite_xy(pos, ids, info.path, info.line, f"in the frame at step {info.step}")
         version = tuple(int(v) for v in mda.__version__.split(".")[:2] if v.isdigit())
         if version >= (2, 4) and info.box is not None:
             # MDAnalysis >= 2.4 moves the box origin to 0 ("translates the box to the origin")
