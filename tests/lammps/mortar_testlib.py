@@ -1,10 +1,11 @@
 """Helpers of the LAMMPS-level tests of the mortar extension.
 
-Everything here is plain Python + numpy: write a deck (and data files) to a
-directory, run build/lmp-mortar on it (optionally under mpirun), parse the
-thermo blocks of log.lammps, the fix's breakage log, dump local / dump
-custom files, and turn a LAMMPS ERROR into a Python exception carrying the
-message and the tail of the log.
+Write a deck (and data files) to a directory, run build/lmp-mortar on it
+(optionally under mpirun), turn a LAMMPS ERROR into a Python exception
+carrying the message and the tail of the log, and give the thermo blocks
+of log.lammps, the fix's breakage log, dump local / dump custom files and
+data files in the shapes the tests use, as tools/mortar_analysis reads
+them (the one reader of these files).
 
 Environment (set by tests/CMakeLists.txt, defaults for a manual run):
   MORTAR_LMP   path of lmp-mortar      (default <root>/build/lmp-mortar)
@@ -13,13 +14,19 @@ Environment (set by tests/CMakeLists.txt, defaults for a manual run):
 """
 import math
 import os
-import re
 import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
 
 ROOT = Path(os.environ.get("MORTAR_ROOT", Path(__file__).resolve().parents[2]))
+if str(ROOT / "tools") not in sys.path:
+    sys.path.insert(0, str(ROOT / "tools"))
+from mortar_analysis import bonddump as _bonddump  # noqa: E402  (the one reader of outputs)
+from mortar_analysis import datafile as _datafile  # noqa: E402
+from mortar_analysis import dumpfile as _dumpfile  # noqa: E402
+from mortar_analysis import thermo as _thermo  # noqa: E402
 LMP = Path(os.environ.get("MORTAR_LMP", ROOT / "build" / "lmp-mortar"))
 LIB = Path(os.environ.get("MORTAR_LIB", ROOT / "build" / "libmortar.so"))
 
@@ -150,13 +157,9 @@ def expect_error(deck, workdir, np_=1, files=None, timeout=120):
 
 
 # ---------------------------------------------------------------------------
-# parsing
-
-_NUM = re.compile(r"^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^[-+]?(inf|nan)$", re.I)
-
-
-def _is_number(tok):
-    return bool(_NUM.match(tok))
+# parsing: every file is read by tools/mortar_analysis (one reader of dumps,
+# data files, logs and breakage logs); these give its results the shapes the
+# tests use
 
 
 def parse_thermo(text):
@@ -165,50 +168,29 @@ def parse_thermo(text):
 
 
 def thermo_tables(text):
-    """Thermo blocks as (header words, 2D array) pairs, one per run.
+    """Thermo blocks as (header words, 2D array) pairs, one per run
+    (mortar_analysis.thermo.parse_log: a block starts at a header line
+    beginning with 'Step' and ends at 'Loop time of'; non-numeric lines
+    inside are skipped). Use the arrays by position where header words can
+    repeat (LIGGGHTS drops the v_/c_/f_ prefixes)."""
+    return [(b.names, b.data) for b in _thermo.parse_log(text)]
 
-    A block starts at a header line beginning with 'Step' and ends at
-    'Loop time of'; non-numeric lines (warnings) inside are skipped. Use
-    the arrays by position where header words can repeat (LIGGGHTS drops
-    the v_/c_/f_ prefixes)."""
-    blocks = []
-    lines = text.splitlines()
-    i = 0
-    while i < len(lines):
-        words = lines[i].split()
-        if words and words[0] == "Step" and not any(_is_number(w) for w in words):
-            header = words
-            rows = []
-            i += 1
-            while i < len(lines) and not lines[i].startswith("Loop time of"):
-                toks = lines[i].split()
-                if len(toks) == len(header) and all(_is_number(t) for t in toks):
-                    rows.append([float(t) for t in toks])
-                i += 1
-            blocks.append((header, np.array(rows, dtype=float).reshape(-1, len(header))))
-        i += 1
-    return blocks
+
+def loops(text):
+    """The 'Loop time of' lines of a log text (mortar_analysis.thermo.Loop:
+    seconds, procs, steps, atoms)."""
+    return _thermo.loops(text)
 
 
 def parse_breaklog(path):
     """Breakage log of fix mortar: list of dicts with keys
-    step id1 id2 x y mode fn fs type (mode is the word)."""
-    records = []
-    for line in Path(path).read_text().splitlines():
-        s = line.strip()
-        if not s or s.startswith("#"):
-            continue
-        t = s.split()
-        if len(t) < 9:
-            raise ValueError(f"short breakage-log line: {line!r}")
-        records.append(dict(step=int(t[0]), id1=int(t[1]), id2=int(t[2]), x=float(t[3]),
-                            y=float(t[4]), mode=t[5], fn=float(t[6]), fs=float(t[7]),
-                            type=int(t[8])))
-    return records
+    step id1 id2 x y mode fn fs type (mode is the word), in file order."""
+    return _bonddump.read_breaklog(path).records()
 
 
 def breaklog_header(path):
-    return [ln for ln in Path(path).read_text().splitlines() if ln.startswith("#")]
+    """The comment lines of a breakage log (its header first)."""
+    return _bonddump.read_breaklog(path).comments
 
 
 def bond_pairs(records):
@@ -217,39 +199,15 @@ def bond_pairs(records):
 
 
 def parse_dump(path):
-    """Dump file (custom or local): list of snapshots
-    {'step': int, 'columns': [...], 'data': 2D array, 'box': 3x2 array}."""
+    """Dump file (custom or local): list of snapshots in file order
+    {'step': int, 'columns': [...], 'data': 2D array, 'box': 3x2 array of
+    lo, hi (empty without BOX BOUNDS)}."""
     snaps = []
-    lines = Path(path).read_text().splitlines()
-    i = 0
-    while i < len(lines):
-        if lines[i].startswith("ITEM: TIMESTEP"):
-            step = int(lines[i + 1].split()[0])
-            i += 2
-            n = 0
-            box = []
-            columns = []
-            while i < len(lines) and not lines[i].startswith("ITEM: TIMESTEP"):
-                ln = lines[i]
-                if ln.startswith("ITEM: NUMBER OF"):
-                    n = int(lines[i + 1])
-                    i += 2
-                    continue
-                if ln.startswith("ITEM: BOX BOUNDS"):
-                    box = [[float(v) for v in lines[i + k].split()[:2]] for k in (1, 2, 3)]
-                    i += 4
-                    continue
-                if ln.startswith("ITEM: ATOMS") or ln.startswith("ITEM: ENTRIES"):
-                    columns = ln.split()[2:]
-                    rows = [[float(v) for v in lines[i + 1 + k].split()] for k in range(n)]
-                    data = np.array(rows, dtype=float).reshape(n, len(columns))
-                    i += 1 + n
-                    continue
-                i += 1
-            snaps.append(dict(step=step, columns=columns, data=data if columns else
-                              np.zeros((0, 0)), box=np.array(box)))
-            continue
-        i += 1
+    for fr in _dumpfile.scan_file(path):
+        box = (np.column_stack([fr.box.lo, fr.box.hi]) if fr.box is not None
+               else np.zeros((0, 2)))
+        snaps.append(dict(step=fr.step, columns=list(fr.columns), data=_dumpfile.read_rows(fr),
+                          box=box))
     return snaps
 
 
@@ -268,27 +226,16 @@ def dump_by_id(path, index=-1):
 
 
 def data_file_counts(path):
-    """Header counts and number of lines in the Atoms/Bonds sections of a data file."""
-    text = Path(path).read_text().splitlines()
-    header = {}
-    for ln in text[1:60]:
-        m = re.match(r"^\s*(\d+)\s+(atoms|bonds|atom types|bond types)\s*$", ln)
-        if m:
-            header[m.group(2)] = int(m.group(1))
-    sections = {}
-    current = None
-    for ln in text:
-        s = ln.strip()
-        word = s.split("#")[0].strip()
-        if word in ("Atoms", "Velocities", "Bonds", "Masses", "Bond Coeffs", "Pair Coeffs"):
-            current = word
-            sections[current] = []
-            continue
-        if current and s and s[0].isdigit():
-            sections[current].append(s.split())
-        elif current and s and not s[0].isdigit():
-            current = None
-    return header, sections
+    """Header counts ({'atoms': N, 'bonds': M, ...}) and the rows of each
+    section as lists of words, of a data file."""
+    layout = _datafile.read_layout(path)
+    return dict(layout.counts), {name: layout.rows(name) for name in layout.sections}
+
+
+def minimum_image(d, lengths, periodic):
+    """Separations d (N, 2) moved to the closest image in the periodic
+    directions (mortar_analysis: MDAnalysis minimize_vectors)."""
+    return _dumpfile.minimum_image(d, lengths, periodic)
 
 
 # ---------------------------------------------------------------------------
@@ -354,14 +301,13 @@ def neighbour_bonds(pos, cutoff, period_x=None):
     """(i, j) 0-based pairs with distance < cutoff, i < j, sorted; with
     period_x the x distance is taken to the closest periodic image."""
     pairs = []
-    n = len(pos)
-    for i in range(n):
-        ddx = pos[i + 1:, 0] - pos[i, 0]
+    pos = np.asarray(pos, float)
+    for i in range(len(pos)):
+        d = pos[i + 1:] - pos[i]
         if period_x:
-            ddx = ddx - period_x * np.round(ddx / period_x)
-        d = np.hypot(ddx, pos[i + 1:, 1] - pos[i, 1])
-        for k in np.nonzero(d < cutoff)[0]:
-            pairs.append((i, i + 1 + int(k)))
+            d = minimum_image(d, (period_x, 0.0), (True, False))
+        r = np.hypot(d[:, 0], d[:, 1])
+        pairs += [(i, i + 1 + int(k)) for k in np.nonzero(r < cutoff)[0]]
     return pairs
 
 

@@ -20,12 +20,12 @@ crack at about the top of the bar):
     shows that the bar end causes it).
 Deterministic: shipped data files, 1 rank.
 """
-import json
 
 import numpy as np
 import pytest
 
 import experiments_common as ec
+from scenes.builder import read_stats  # noqa: E402  (tools/ is on sys.path via mortar_testlib)
 
 
 @pytest.fixture(scope="module")
@@ -63,8 +63,7 @@ def test_rc_wall_bar_intact_cracks_both_sides(runs):
     iface = np.sum(b["type"] == 5)
     assert c.sum() >= 50, c.sum()
     assert steel == 0
-    data = (ec.INPUTS / "rc_wall" / "data.rc_wall.small").read_text()   # builder statistics line
-    stats = json.loads([l for l in data.splitlines()[:30] if l.startswith("# {")][0][2:])
+    stats = read_stats(ec.INPUTS / "rc_wall" / "data.rc_wall.small")   # builder statistics line
     assert iface <= 0.25 * stats["bonds_type5"], (iface, stats["bonds_type5"])
     xb, db = v["xbar"], v["db"]
     left = np.sum(c & (b["x"] < xb - 1.5 * db))

@@ -1,6 +1,5 @@
 """The scene builder (tools/scenes) is deterministic and its packings are
 dense and overlap-free; the shipped data files are what it builds."""
-import json
 import sys
 
 import numpy as np
@@ -26,7 +25,7 @@ def test_dense_no_overlap_and_grading():
     assert 0.82 < p.phi < 0.86, p.phi
     L = np.array([0.03, 0.03])
     dx = p.x[:, None, :] - p.x[None, :, :]
-    dx -= L * np.round(dx / L)                      # periodic images
+    dx = packing.min_image(dx, L)                   # periodic images
     d = np.hypot(dx[..., 0], dx[..., 1]) + np.eye(len(p.x))
     s = p.r[:, None] + p.r[None, :]
     assert np.min(d - s) >= -1e-12                  # no overlap at all
@@ -40,8 +39,7 @@ def test_shipped_files_statistics():
                        ("rc_wall_short", "rc_wall_short"), ("frame", "frame"),
                        ("wall_frame", "wall_frame")):
         for suffix in ("", ".small"):
-            text = (mt.ROOT / "inputs" / deck / f"data.{stem}{suffix}").read_text()
-            st = json.loads([l for l in text.splitlines()[:30] if l.startswith("# {")][0][2:])
+            st = builder.read_stats(mt.ROOT / "inputs" / deck / f"data.{stem}{suffix}")
             assert st["phi_packing"] > 0.83, (deck, suffix, st["phi_packing"])
             assert st["min_gap_over_d"] >= 0.0, (deck, suffix)
             assert 4.0 < st["coordination"] < 5.5, (deck, suffix, st["coordination"])

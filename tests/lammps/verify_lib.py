@@ -11,6 +11,8 @@ import math
 
 import numpy as np
 
+import mortar_testlib as mt
+
 SQRT3 = math.sqrt(3.0)
 ROW = SQRT3 / 2.0          # row spacing of the triangular lattice, in units of L
 
@@ -23,12 +25,9 @@ def periodic_bonds(pos, cutoff, Lx=None, Ly=None):
     """0-based pairs (i < j) closer than cutoff, with the closest periodic
     image in x (period Lx) and/or y (period Ly)."""
     pairs = []
+    pos = np.asarray(pos, float)
     for i in range(len(pos)):
-        d = pos[i + 1:] - pos[i]
-        if Lx:
-            d[:, 0] -= Lx * np.round(d[:, 0] / Lx)
-        if Ly:
-            d[:, 1] -= Ly * np.round(d[:, 1] / Ly)
+        d = mt.minimum_image(pos[i + 1:] - pos[i], (Lx or 0.0, Ly or 0.0), (bool(Lx), bool(Ly)))
         r = np.hypot(d[:, 0], d[:, 1])
         pairs += [(i, i + 1 + int(k)) for k in np.nonzero(r < cutoff)[0]]
     return pairs

@@ -30,7 +30,6 @@ import argparse
 import json
 import math
 import os
-import re
 import shutil
 import subprocess
 import sys
@@ -38,6 +37,8 @@ import tempfile
 import time
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+from mortar_analysis import thermo  # noqa: E402  (the one log reader)
 
 # Reduced (lj) units: lattice spacing 1, disc diameter 1, areal density 1
 # (mass pi/4). kn/ks give normal/tangential frequencies comparable to
@@ -127,40 +128,26 @@ def deck(style: str, nx: int, nyc: int, steps: int, warmup: int, temp: float = 1
                        fix_block=fix_block, bond_types=bond_types, create_block=create_block,
                        dt=DT, steps=steps, warmup=warmup)
 
-TIMING_ROW = re.compile(r"^(\w+)\s*\|\s*([0-9.eE+-]+)?\s*\|\s*([0-9.eE+-]+)\s*\|\s*([0-9.eE+-]+)?\s*\|")
-
-
 def parse_log(text):
-    """Timing table, loop time, steps, ranks and bond count of the last run."""
-    tables = text.split("MPI task timing breakdown:")
-    if len(tables) < 2:
+    """Timing table, loop time, steps, ranks and bond count of the last run
+    (read with tools/mortar_analysis.thermo, the one log reader)."""
+    timing = thermo.timing_breakdown(text)
+    if not timing:
         raise RuntimeError("no MPI task timing breakdown in the log")
-    last = tables[-1]
-    rows = {}
-    for line in last.splitlines():
-        if line.startswith("Nlocal"):
-            break
-        m = TIMING_ROW.match(line.strip())
-        if m:
-            rows[m.group(1)] = float(m.group(3))  # average over ranks
-    loops = re.findall(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms",
-                       text)
-    if not loops:
+    runs = thermo.loops(text)
+    if not runs:
         raise RuntimeError("no 'Loop time' line in the log")
-    loop, procs, steps, atoms = loops[-1]
-    # bonds: the thermo column after the last "Step Bonds KinEng" header
-    heads = [m.end() for m in re.finditer(r"^\s*Step\s+Bonds\s+KinEng\s*$", text, re.M)]
-    bonds = None
-    if heads:
-        for line in text[heads[-1]:].splitlines():
-            parts = line.split()
-            if len(parts) == 3 and parts[0].isdigit():
-                bonds = int(float(parts[1]))
-    if bonds is None:
+    last = runs[-1]
+    # bonds: the last row of the last thermo block "Step Bonds KinEng"
+    blocks = [b for b in thermo.parse_log(text) if b.names == ["Step", "Bonds", "KinEng"]
+              and len(b.data)]
+    if not blocks:
         raise RuntimeError("could not read the bond count from the thermo output")
-    return {"Bond": rows.get("Bond"), "Modify": rows.get("Modify"), "Pair": rows.get("Pair"),
-            "Comm": rows.get("Comm"), "loop": float(loop), "ranks": int(procs),
-            "steps": int(steps), "atoms": int(atoms), "bonds": bonds}
+    bonds = int(blocks[-1].col("Bonds")[-1])
+    avg = {k: v.get("avg time") for k, v in timing.items()}
+    return {"Bond": avg.get("Bond"), "Modify": avg.get("Modify"), "Pair": avg.get("Pair"),
+            "Comm": avg.get("Comm"), "loop": last.seconds, "ranks": last.procs,
+            "steps": last.steps, "atoms": last.atoms, "bonds": bonds, "timing": timing}
 
 
 def lammps_command(lmp, path, log, np_=1, mpirun="mpirun"):

@@ -113,15 +113,9 @@ def run(args, name, deck, np_, workdir):
     cpu = CPU_USE.findall(text)
     r["cpu_use"] = float(cpu[-1]) if cpu else None
     # timer full: "Section | min | avg | max | %varavg | %CPU | %total"
-    last = text.split("MPI task timing breakdown:")[-1].split("Nlocal")[0]
-    r["cpu_s"] = {}
-    for line in last.splitlines():
-        parts = [x.strip() for x in line.split("|")]
-        if len(parts) >= 7 and parts[0] in ("Pair", "Bond", "Neigh", "Comm", "Output", "Modify", "Other"):
-            try:
-                r["cpu_s"][parts[0]] = float(parts[2]) * float(parts[5]) / 100.0
-            except ValueError:
-                pass
+    r["cpu_s"] = {name: row["avg time"] * row["%CPU"] / 100.0
+                  for name, row in r["timing"].items()
+                  if row.get("avg time") is not None and row.get("%CPU") is not None}
     r["loop_cpu"] = r["loop"] * (r["cpu_use"] or 100.0) / 100.0 / r["ranks"] * r["ranks"]
     r["wall"] = wall
     r["ns_particle_step_wall"] = 1e9 * r["loop"] * r["ranks"] / (r["atoms"] * r["steps"])

@@ -20,6 +20,7 @@ import numpy as np
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "tests", "lammps"))
 import experiments_common as ec  # noqa: E402  (break records and crack angles, one copy)
+from mortar_analysis.thermo import read_table  # noqa: E402  (tools/ is on sys.path via ec)
 
 
 def main(argv=None) -> int:
@@ -29,7 +30,7 @@ def main(argv=None) -> int:
     path = os.path.join(args.rundir, "stress_strain.txt")
     if not os.path.exists(path):
         p.error(f"{path} not found: is {args.rundir} a compression run directory?")
-    ss = np.loadtxt(path)
+    ss = read_table(path).data
     strain, stress, broken = ss[:, 0], ss[:, 1], ss[:, 2]
     ipk, first = int(np.argmax(stress)), int(np.argmax(broken > 0))
     elastic = (strain > 0.25 * strain[first]) & (np.arange(len(strain)) < first)

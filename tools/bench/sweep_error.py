@@ -51,8 +51,11 @@ import sys
 import tempfile
 import time
 
+import numpy as np
+
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import bench_bonds  # noqa: E402  (ROOT, log parsing)
+import bench_bonds  # noqa: E402  (ROOT, the run command)
+from mortar_analysis import dumpfile, thermo  # noqa: E402  (bench_bonds put tools/ on sys.path)
 
 ROOT = bench_bonds.ROOT
 DECK = os.path.join(ROOT, "inputs", "compression", "in.compression")
@@ -129,7 +132,7 @@ def run_deck(args, deck_path, workdir, variables):
 
 
 def loop_time(log):
-    return sum(float(t) for t in re.findall(r"^Loop time of ([0-9.eE+-]+)", log, re.M))
+    return sum(loop.seconds for loop in thermo.loops(log))
 
 
 def fit_modulus(curve, lo=4e-5, hi=1.6e-4):
@@ -145,32 +148,15 @@ def fit_modulus(curve, lo=4e-5, hi=1.6e-4):
 
 
 def read_curve(workdir):
-    curve = []
-    for line in open(os.path.join(workdir, "stress_strain.txt")):
-        if line.startswith("#") or not line.strip():
-            continue
-        p = line.split()
-        curve.append((float(p[0]), float(p[1])))
-    return curve
+    t = thermo.read_table(os.path.join(workdir, "stress_strain.txt"))
+    return [(float(e), float(s)) for e, s in t.data[:, :2]]
 
 
 def contact_energy(workdir, kn, kt):
     """fn^2/(2kn) + ft^2/(2kt) of the last snapshot of contacts.txt."""
-    blocks, cur = [], None
-    lines = open(os.path.join(workdir, "contacts.txt")).read().splitlines()
-    i = 0
-    while i < len(lines):
-        if lines[i].startswith("ITEM: ENTRIES"):
-            cur = []
-            blocks.append(cur)
-        elif lines[i].startswith("ITEM:"):
-            cur = None
-        elif cur is not None and lines[i].strip():
-            p = lines[i].split()
-            cur.append((float(p[0]), float(p[1])))
-        i += 1
-    last = blocks[-1] if blocks else []
-    return sum(fn * fn / (2 * kn) + ft * ft / (2 * kt) for fn, ft in last), len(last)
+    frames = dumpfile.scan_file(os.path.join(workdir, "contacts.txt"), "contact dump")
+    last = dumpfile.read_rows(frames[-1])[:, :2] if frames else np.zeros((0, 2))
+    return float(np.sum(last[:, 0] ** 2 / (2 * kn) + last[:, 1] ** 2 / (2 * kt))), len(last)
 
 
 def point(args, nx, dtfrac, workdir, main_path, energy_path):
@@ -193,10 +179,10 @@ def point(args, nx, dtfrac, workdir, main_path, energy_path):
     res["peak"] = max(s for _, s in curve)
     m = re.search(r"specimen: (\d+) discs", log)
     res["discs"] = int(m.group(1)) if m else None
-    steps = re.findall(r"Loop time of \S+ on \d+ procs for (\d+) steps", log)
-    res["steps"] = sum(int(s) for s in steps)
-    m = re.search(r"^\s*0\s+(\d+)\s+\S+\s+\d+\s*$", log, re.M)
-    res["bonds"] = int(m.group(1)) if m else None
+    res["steps"] = sum(loop.steps for loop in thermo.loops(log))
+    # the deck's 'run 0' (thermo step f_m[1] f_m[5] bonds): intact bonds at step 0
+    setup = [b for b in thermo.parse_log(log) if b.names[:2] == ["Step", "f_m[1]"] and len(b.data)]
+    res["bonds"] = int(setup[0].col("f_m[1]")[0]) if setup else None
     # 2. undamped elastic stage: energy balance
     d = os.path.join(workdir, f"nx{nx}_f{dtfrac}_energy")
     ewall, _, log = run_deck(args, energy_path, d, dict(common, zeta=0, emax=2e-4, epost=1e-6))

@@ -13,7 +13,6 @@ stresses of stress_strain.txt.
 """
 from __future__ import annotations
 
-import glob
 import re
 import sys
 import tempfile
@@ -24,14 +23,11 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "tests" / "lammps"))
-import mortar_testlib as mt  # noqa: E402  (run_lammps, dump and log parsers)
+import mortar_testlib as mt  # noqa: E402  (run_lammps; dumps and breaks as mortar_analysis reads them)
+import experiments_common as ec  # noqa: E402  (the dump files of a run, the scene variables)
+from mortar_analysis.thermo import read_table  # noqa: E402  (tools/ is on sys.path via mortar_testlib)
 
 DECK = ROOT / "inputs" / "compression" / "in.compression"
-
-
-def _dumps(d):
-    files = glob.glob(str(Path(d) / "atoms.*.dump"))
-    return sorted(files, key=lambda f: int(re.findall(r"atoms\.(\d+)\.dump", f)[0]))
 
 
 def elastic_fit(workdir, W, H, sign):
@@ -39,7 +35,7 @@ def elastic_fit(workdir, W, H, sign):
     compression, -1 tension (stress and strain > 0 in the loading sense)."""
     recs = mt.parse_breaklog(Path(workdir) / "breaks.log")
     first_break = min((r["step"] for r in recs), default=None)
-    files = _dumps(workdir)
+    files = ec.dump_files(workdir)
     a0 = mt.dump_by_id(files[0])
     sel = (a0["type"] == 1) & (a0["y"] > 0.2 * H) & (a0["y"] < 0.8 * H)
     X = np.column_stack([a0["x"][sel], a0["y"][sel], np.ones(sel.sum())])
@@ -86,13 +82,10 @@ def run_test(mode, variables, small=False, np_=2, keep=None, timeout=3600):
                 raise
             time.sleep(30)
     # the deck reads its data relative to sdir; W and H from the scene include
-    inc = (ROOT / "inputs" / "compression" /
-           (("specimen.small" if small else "specimen") + ".scene.in")).read_text()
-    W = float(re.search(r"variable s_W equal (\S+)", inc).group(1))
-    H = float(re.search(r"variable s_H equal (\S+)", inc).group(1))
+    s = ec.scene_vars("compression", small)
     sign = 1 if mode == "compression" else -1
-    E, nu, pts = elastic_fit(wd, W, H, sign)
-    ss = np.loadtxt(wd / "stress_strain.txt")
+    E, nu, pts = elastic_fit(wd, s["W"], s["H"], sign)
+    ss = read_table(wd / "stress_strain.txt").data
     peak = float(ss[:, 1].max())
     brk = ss[ss[:, 2] > 0]
     first = float(brk[0, 1]) if len(brk) else float("nan")

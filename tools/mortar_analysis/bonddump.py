@@ -18,7 +18,7 @@ from typing import Iterable, Sequence
 import numpy as np
 
 from .dumpfile import DumpIndex, FrameInfo, read_rows
-from .errors import AnalysisError
+from .errors import AnalysisError, require_file
 
 BOND_FIELDS = ("id1", "id2", "xmid", "ymid", "fn", "fs", "type")
 BREAK_FIELDS = ("step", "id1", "id2", "x", "y", "mode", "fn", "fs", "type")
@@ -141,12 +141,43 @@ class BreakSet:
         return bs
 
 
-def _read_breaklog(path: Path) -> dict[str, np.ndarray]:
-    step, id1, id2, x, y, mode, fn, fs, typ = ([] for _ in range(9))
+@dataclass
+class BreakLog:
+    """One breakage log as written: its comment lines (the first is the
+    header '# step id1 id2 x y mode fn fs type') and its records in file
+    order, as columns (mode 1 tension, 2 shear), with the line of each."""
+
+    path: Path
+    comments: list[str]
+    columns: dict[str, np.ndarray]
+    lines: np.ndarray
+
+    def __len__(self) -> int:
+        return len(self.lines)
+
+    def records(self) -> list[dict]:
+        """The records as dicts (mode as its word, tension or shear)."""
+        c = self.columns
+        ints = ("step", "id1", "id2", "type")
+        return [{f: (MODE_NAMES[int(c[f][k])] if f == "mode" else
+                     int(c[f][k]) if f in ints else float(c[f][k])) for f in BREAK_FIELDS}
+                for k in range(len(self))]
+
+
+def read_breaklog(path: str | Path) -> BreakLog:
+    """A breakage log of fix mortar (LAMMPS or LIGGGHTS), checked line by
+    line: 9 fields, mode tension/shear (or 1/2), numbers where numbers
+    belong; AnalysisError naming the file and the line otherwise."""
+    path = require_file(path, "breakage log")
+    comments: list[str] = []
+    step, id1, id2, x, y, mode, fn, fs, typ, where = ([] for _ in range(10))
     with open(path, "r", errors="replace") as f:
         for lineno, raw in enumerate(f, 1):
             s = raw.strip()
-            if not s or s.startswith("#"):
+            if not s:
+                continue
+            if s.startswith("#"):
+                comments.append(raw.rstrip("\r\n"))
                 continue
             t = s.split()
             if len(t) != 9:
@@ -169,10 +200,12 @@ def _read_breaklog(path: Path) -> dict[str, np.ndarray]:
                 raise AnalysisError(f"malformed breakage-log line: {s[:80]!r}", path,
                                     lineno) from None
             mode.append(m)
-    return {"step": np.array(step, np.int64), "id1": np.array(id1, np.int64),
-            "id2": np.array(id2, np.int64), "x": np.array(x), "y": np.array(y),
-            "mode": np.array(mode, np.int64), "fn": np.array(fn), "fs": np.array(fs),
-            "type": np.array(typ, np.int64)}
+            where.append(lineno)
+    cols = {"step": np.array(step, np.int64), "id1": np.array(id1, np.int64),
+            "id2": np.array(id2, np.int64), "x": np.array(x, float), "y": np.array(y, float),
+            "mode": np.array(mode, np.int64), "fn": np.array(fn, float),
+            "fs": np.array(fs, float), "type": np.array(typ, np.int64)}
+    return BreakLog(path, comments, cols, np.array(where, np.int64))
 
 
 def _read_breakdump(paths: list[Path]) -> dict[str, np.ndarray]:
@@ -206,7 +239,7 @@ def read_breaks(paths: Iterable[str | Path] | str | Path) -> BreakSet:
         with open(p, "rb") as f:
             head = f.read(64).lstrip()
         (dumps if head.startswith(b"ITEM:") else logs).append(p)
-    parts = [_read_breaklog(p) for p in logs]
+    parts = [read_breaklog(p).columns for p in logs]
     if dumps:
         parts.append(_read_breakdump(dumps))
     cols = {f: np.concatenate([p[f] for p in parts]) for f in BREAK_FIELDS}

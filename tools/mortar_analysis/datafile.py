@@ -140,22 +140,46 @@ def pair_keys(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return (lo << 32) | hi
 
 
-def _split_sections(path: Path) -> tuple[list[tuple[int, str]], dict[str, tuple[int, str,
-                                                                              list[tuple[int, str]]]]]:
-    """Header lines and {section: (line of the title, title comment, [(line, text)])}."""
+@dataclass
+class DataLayout:
+    """A data file as laid out, nothing converted but the header: the title
+    line, the header's counts ('N atoms', 'N bond types', ...), box lines
+    and comment lines, and each section's title line, title comment and
+    (line, text) rows (comments stripped)."""
+
+    path: Path
+    title: str
+    timestep: int
+    counts: dict[str, int]
+    box_rows: dict[str, tuple[float, float]]
+    tilt: tuple[float, float, float]
+    comments: list[str]
+    sections: dict[str, tuple[int, str, list[tuple[int, str]]]]
+
+    def rows(self, name: str) -> list[list[str]]:
+        """The rows of a section split into words ([] when it is missing)."""
+        return [t.split() for _, t in self.sections.get(name, (0, "", []))[2]]
+
+
+def read_layout(path: str | Path) -> DataLayout:
+    """The layout of a LAMMPS data file (see :class:`DataLayout`); raises on
+    a section given twice or a malformed box line."""
+    path = require_file(path, "data file")
     header: list[tuple[int, str]] = []
+    comments: list[str] = []
     sections: dict[str, tuple[int, str, list[tuple[int, str]]]] = {}
     current: str | None = None
+    title = ""
     with open(path, "r", errors="replace") as f:
-        first = True
         for lineno, raw in enumerate(f, 1):
-            if first:          # the title line
-                first = False
-                header.append((lineno, raw.rstrip("\n")))
+            if lineno == 1:          # the title line
+                title = raw.rstrip("\r\n")
                 continue
             body, _, comment = raw.partition("#")
             text = body.strip()
             if not text:
+                if current is None and comment.strip():
+                    comments.append(raw.strip())
                 continue
             if text in _SECTIONS:
                 if text in sections:
@@ -167,7 +191,32 @@ def _split_sections(path: Path) -> tuple[list[tuple[int, str]], dict[str, tuple[
                 header.append((lineno, text))
             else:
                 sections[current][2].append((lineno, text))
-    return header, sections
+    counts: dict[str, int] = {}
+    box_rows: dict[str, tuple[float, float]] = {}
+    tilt = (0.0, 0.0, 0.0)
+    for lineno, text in header:
+        m = re.match(r"^(\d+)\s+(atoms|bonds|angles|dihedrals|impropers|atom types|bond types|"
+                     r"angle types|dihedral types|improper types|extra bond per atom|"
+                     r"extra special per atom)$", text)
+        if m:
+            counts[m.group(2)] = int(m.group(1))
+            continue
+        m = re.match(r"^(\S+)\s+(\S+)\s+([xyz])lo\s+[xyz]hi$", text)
+        if m:
+            try:
+                box_rows[m.group(3)] = (float(m.group(1)), float(m.group(2)))
+            except ValueError:
+                raise AnalysisError(f"malformed box line {text!r}", path, lineno) from None
+            continue
+        m = re.match(r"^(\S+)\s+(\S+)\s+(\S+)\s+xy\s+xz\s+yz$", text)
+        if m:
+            try:
+                tilt = tuple(float(v) for v in m.groups())  # type: ignore[assignment]
+            except ValueError:
+                raise AnalysisError(f"malformed tilt line {text!r}", path, lineno) from None
+    m = re.search(r"timestep\s*=\s*(\d+)", title)
+    return DataLayout(path, title, int(m.group(1)) if m else 0, counts, box_rows, tilt,
+                      comments, sections)
 
 
 def _table(path: Path, name: str, rows: list[tuple[int, str]], ncols: Sequence[int]) -> np.ndarray:
@@ -200,28 +249,10 @@ def _table(path: Path, name: str, rows: list[tuple[int, str]], ncols: Sequence[i
 def read_data(path: str | Path, atom_style: str | None = None,
               use_mdanalysis: bool = True) -> Topology:
     """Topology from a LAMMPS data file (see module doc)."""
-    path = require_file(path, "data file")
-    header, sections = _split_sections(path)
-    counts: dict[str, int] = {}
-    box_rows: dict[str, tuple[float, float]] = {}
-    tilt = (0.0, 0.0, 0.0)
-    for lineno, text in header[1:]:
-        m = re.match(r"^(\d+)\s+(atoms|bonds|atom types|bond types)$", text)
-        if m:
-            counts[m.group(2)] = int(m.group(1))
-            continue
-        m = re.match(r"^(\S+)\s+(\S+)\s+([xyz])lo\s+[xyz]hi$", text)
-        if m:
-            try:
-                box_rows[m.group(3)] = (float(m.group(1)), float(m.group(2)))
-            except ValueError:
-                raise AnalysisError(f"malformed box line {text!r}", path, lineno) from None
-            continue
-        m = re.match(r"^(\S+)\s+(\S+)\s+(\S+)\s+xy\s+xz\s+yz$", text)
-        if m:
-            tilt = tuple(float(v) for v in m.groups())  # type: ignore[assignment]
-    m = re.search(r"timestep\s*=\s*(\d+)", header[0][1]) if header else None
-    timestep = int(m.group(1)) if m else 0
+    lay = read_layout(path)
+    path, counts, sections, box_rows, tilt = lay.path, lay.counts, lay.sections, lay.box_rows, \
+        lay.tilt
+    timestep = lay.timestep
     if "atoms" not in counts:
         raise AnalysisError("not a LAMMPS data file: no 'N atoms' line in the header", path)
     if "Atoms" not in sections:

@@ -72,15 +72,42 @@ class Box:
     def min_image(self, dx: np.ndarray, dy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Closest-image separation in the periodic directions (x, y)."""
         lx, ly, _ = self.lengths
-        dx = np.array(dx, dtype=float, copy=True)
-        dy = np.array(dy, dtype=float, copy=True)
-        if self.periodic[1]:
-            k = np.round(dy / ly)
-            dy -= k * ly
-            dx -= k * self.tilt[0]
-        if self.periodic[0]:
-            dx -= np.round(dx / lx) * lx
-        return dx, dy
+        d = minimum_image(np.column_stack([np.ravel(dx), np.ravel(dy)]), (lx, ly),
+                          self.periodic[:2], self.tilt[0])
+        return d[:, 0].reshape(np.shape(dx)), d[:, 1].reshape(np.shape(dy))
+
+
+def minimum_image(d: np.ndarray, lengths: Sequence[float], periodic: Sequence[bool],
+                  xy: float = 0.0) -> np.ndarray:
+    """Separations `d` (N, 2) or (N, 3) moved to the closest periodic image
+    in the directions where `periodic` is true (box edge `lengths`, tilt xy
+    of a triclinic box), by MDAnalysis.lib.distances.minimize_vectors.
+
+    MDAnalysis keeps the box in float32: the result may be off by about
+    1e-7 of a box length, harmless for bond directions, pictures and
+    neighbour searches with a margin (tools/scenes keeps its own float64
+    minimum image: its packings are bit-for-bit reproducible)."""
+    from .datafile import import_mdanalysis      # local import: datafile imports this module
+    import_mdanalysis()                           # (without its import-time warnings)
+    from MDAnalysis.lib.distances import minimize_vectors
+    from MDAnalysis.lib.mdamath import triclinic_box
+    d = np.asarray(d, dtype=np.float64)
+    if d.ndim != 2 or d.shape[1] not in (2, 3):
+        raise ValueError(f"separations must be (N, 2) or (N, 3), not {d.shape}")
+    v = np.zeros((len(d), 3))
+    v[:, :d.shape[1]] = d
+    if len(d) == 0 or not any(periodic):
+        return d.copy()
+    # a direction that is not periodic gets an edge no separation reaches
+    span = 4.0 * float(np.max(np.abs(v))) + 1.0
+    edge = [float(lengths[k]) if k < len(periodic) and periodic[k] else span for k in range(3)]
+    tilt = xy if len(periodic) > 1 and periodic[1] else 0.0
+    if tilt == 0.0:
+        box = np.array(edge + [90.0, 90.0, 90.0])
+    else:
+        box = triclinic_box(np.array([edge[0], 0.0, 0.0]), np.array([tilt, edge[1], 0.0]),
+                            np.array([0.0, 0.0, edge[2]]))
+    return minimize_vectors(v, box)[:, :d.shape[1]]
 
 
 @dataclass(frozen=True)
@@ -295,6 +322,12 @@ def _steps_text(steps: np.ndarray) -> str:
         str(int(s)) for s in steps[-3:])
 
 
+def scan_file(path: str | Path, what: str = "dump") -> list[FrameInfo]:
+    """Every frame of one dump file in file order, a step written twice
+    included (:class:`DumpIndex` sorts by step and keeps one of each)."""
+    return _Scanner(require_file(path, what), what).scan()
+
+
 class DumpIndex:
     """All frames of one or more dump files, sorted by step.
 
@@ -322,7 +355,7 @@ class DumpIndex:
         allframes: list[FrameInfo] = []
         file_frames: dict[Path, int] = {}
         for p in files:
-            frames = _Scanner(p, what).scan()
+            frames = scan_file(p, what)
             file_frames[p] = len(frames)
             if not frames:
                 raise AnalysisError(f"{what} holds no frame (empty file?)", p, 1)

@@ -1,11 +1,13 @@
-"""Thermo output of a LAMMPS log (every run block), and column tables such
-as the files of ``fix print`` / ``fix ave/time`` (a ``#`` header line names
+"""LAMMPS and LIGGGHTS logs: the thermo output (every run block), the
+'Loop time of' lines and the timing breakdown; and column tables such as
+the files of ``fix print`` / ``fix ave/time`` (a ``#`` header line names
 the columns)."""
 from __future__ import annotations
 
 import re
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Iterable
 
 import numpy as np
 
@@ -55,40 +57,110 @@ class Table:
         return self.data[:, self.names.index(self.resolve(name))]
 
 
-def read_log_blocks(path: str | Path) -> list[Table]:
-    """Every thermo block of a log: from a header line starting with 'Step'
-    to 'Loop time of'; non-numeric lines inside (warnings) are skipped."""
-    path = require_file(path, "LAMMPS log")
+def parse_log(lines: Iterable[str], source: str = "<log text>") -> list[Table]:
+    """Every thermo block of a LAMMPS or LIGGGHTS log (its lines or its
+    text): from a header line starting with 'Step' to 'Loop time of' (or an
+    ERROR line, or the end: a run that stopped keeps the rows it printed);
+    lines inside that are not one number per column (warnings, output of
+    fixes) are skipped. The columns are kept in header order, so that a
+    header word that repeats (LIGGGHTS drops the v_/c_/f_ prefixes) can be
+    taken by position (``Table.data[:, k]``).
+
+    (lammps.formats.LogFile of python3-lammps does not serve here: it drops
+    rows holding nan or inf, files a short row's values under the wrong
+    columns, merges repeated header words, forgets a block that no 'Loop
+    time of' line closes, and keeps no line numbers for messages.)"""
+    if isinstance(lines, str):
+        lines = lines.splitlines()
     blocks: list[Table] = []
     names: list[str] | None = None
     rows: list[list[float]] = []
-    lines: list[int] = []
+    where: list[int] = []
 
     def close() -> None:
         if names is not None:
             arr = np.array(rows, dtype=float).reshape(-1, len(names))
-            blocks.append(Table(str(path), names, arr, np.array(lines, dtype=np.int64)))
+            blocks.append(Table(source, names, arr, np.array(where, dtype=np.int64)))
 
-    with open(path, "r", errors="replace") as f:
-        for lineno, raw in enumerate(f, 1):
-            words = raw.split()
-            if not words:
-                continue
-            if words[0] == "Step" and not any(_isnum(w) for w in words):
-                close()
-                names, rows, lines = words, [], []
-                continue
-            if names is None:
-                continue
-            if raw.startswith("Loop time of") or raw.startswith("ERROR"):
-                close()
-                names = None
-                continue
-            if len(words) == len(names) and all(_isnum(w) for w in words):
-                rows.append([float(w) for w in words])
-                lines.append(lineno)
+    for lineno, raw in enumerate(lines, 1):
+        words = raw.split()
+        if not words:
+            continue
+        if words[0] == "Step" and not any(_isnum(w) for w in words):
+            close()
+            names, rows, where = words, [], []
+            continue
+        if names is None:
+            continue
+        if raw.startswith("Loop time of") or raw.startswith("ERROR"):
+            close()
+            names = None
+            continue
+        if len(words) == len(names) and all(_isnum(w) for w in words):
+            rows.append([float(w) for w in words])
+            where.append(lineno)
     close()
     return blocks
+
+
+def read_log_blocks(path: str | Path) -> list[Table]:
+    """Every thermo block of a log file (see :func:`parse_log`)."""
+    path = require_file(path, "LAMMPS log")
+    with open(path, "r", errors="replace") as f:
+        return parse_log(f, str(path))
+
+
+@dataclass(frozen=True)
+class Loop:
+    """A 'Loop time of T on P procs for S steps with N atoms' line."""
+
+    seconds: float
+    procs: int
+    steps: int
+    atoms: int
+    line: int
+
+
+_LOOP = re.compile(r"^Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms")
+
+
+def loops(text: str) -> list[Loop]:
+    """The 'Loop time of' lines of a log's text, one per run."""
+    out = []
+    for lineno, raw in enumerate(text.splitlines(), 1):
+        m = _LOOP.match(raw)
+        if m:
+            out.append(Loop(float(m.group(1)), int(m.group(2)), int(m.group(3)),
+                            int(m.group(4)), lineno))
+    return out
+
+
+def timing_breakdown(text: str) -> dict[str, dict[str, float | None]]:
+    """The last 'MPI task timing breakdown' table of a log's text:
+    {section (Pair, Bond, Neigh, ...): {column: value}}, the columns named as
+    in its header ('min time', 'avg time', 'max time', '%varavg', '%CPU' with
+    timer full, '%total'); a blank cell is None. Empty when there is none."""
+    parts = text.split("MPI task timing breakdown:")
+    if len(parts) < 2:
+        return {}
+    out: dict[str, dict[str, float | None]] = {}
+    header: list[str] | None = None
+    for raw in parts[-1].splitlines():
+        if raw.startswith("Nlocal") or (header is not None and not raw.strip()):
+            break
+        cells = [c.strip() for c in raw.split("|")]
+        if len(cells) < 3:
+            continue
+        if cells[0] == "Section":
+            header = cells[1:]
+            continue
+        if header is None or not re.fullmatch(r"\w+", cells[0]):
+            continue
+        vals: dict[str, float | None] = {}
+        for name, cell in zip(header, cells[1:]):
+            vals[name] = float(cell) if cell and _isnum(cell) else None
+        out[cells[0]] = vals
+    return out
 
 
 def thermo_table(path: str | Path, names: list[str]) -> Table:

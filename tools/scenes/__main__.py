@@ -56,11 +56,11 @@ def cmd_all(args):
 
 
 def cmd_info(args):
-    for line in Path(args.data).read_text().splitlines()[:40]:
-        if line.startswith("# {"):
-            print(json.dumps(json.loads(line[2:]), indent=1))
-            return
-    sys.exit(f"{args.data}: no scene statistics line (not written by tools/scenes)")
+    try:
+        stats = builder.read_stats(args.data)
+    except ValueError as exc:
+        sys.exit(str(exc))
+    print(json.dumps(stats, indent=1))
 
 
 def main(argv=None):

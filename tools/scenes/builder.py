@@ -198,6 +198,18 @@ def data_text(a: Assembly, command=""):
     return "\n".join(out)
 
 
+def read_stats(path) -> dict:
+    """The statistics the builder writes into the header of a data file
+    (the '# {...}' JSON comment line of data_text), read with
+    mortar_analysis.datafile (the one reader of data files)."""
+    from mortar_analysis.datafile import read_layout
+    layout = read_layout(path)
+    for line in layout.comments:
+        if line.startswith("# {"):
+            return json.loads(line[2:])
+    raise ValueError(f"{path}: no scene statistics line (not written by tools/scenes)")
+
+
 def vars_text(a: Assembly, data_name=""):
     out = [f"# scene {a.name}: geometry and statistics (tools/scenes), for the deck",
            f"# {a.notes}"]

@@ -27,6 +27,10 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
+if str(ROOT / "tools") not in sys.path:
+    sys.path.insert(0, str(ROOT / "tools"))
+from mortar_analysis.bonddump import read_breaklog  # noqa: E402  (the one reader of outputs)
+from mortar_analysis.thermo import loops  # noqa: E402
 LMP = ROOT / "build" / "lmp-mortar"
 DECKS = ["compression", "frame", "wall", "wall_frame", "rc_wall", "rc_wall_short"]
 ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
@@ -54,11 +58,10 @@ def run_deck(deck, small, np_, out):
         subprocess.run(cmd, cwd=out, env=ENV, stdout=fh, stderr=subprocess.STDOUT, check=True)
     wall = time.time() - t0
     log = (out / "log.lammps").read_text()
-    steps = re.findall(r"Loop time of [0-9.e+-]+ on \d+ procs for (\d+) steps with (\d+) atoms",
-                       log)
+    runs = loops(log)
     end = [ln for ln in log.splitlines() if ln.startswith("end:")]
     rec = dict(deck=deck, small=small, ranks=np_, wall_seconds=round(wall, 1),
-               steps=sum(int(s) for s, _ in steps), atoms=int(steps[-1][1]) if steps else 0,
+               steps=sum(r.steps for r in runs), atoms=runs[-1].atoms if runs else 0,
                end=end[-1] if end else "", command=" ".join(cmd))
     (out / "run.json").write_text(json.dumps(rec, indent=1))
     print(f"{deck}{' (small)' if small else ''}: {rec['atoms']} discs, {rec['steps']} steps, "
@@ -80,8 +83,7 @@ def _pick(steps, out, n=5):
     brk = []
     log = out / "breaks.log"
     if log.exists():
-        brk = sorted(int(l.split()[0]) for l in log.read_text().splitlines()
-                     if l.strip() and not l.startswith("#"))
+        brk = sorted(int(s) for s in read_breaklog(log).columns["step"])
     picked = {steps[0], steps[-1]}
     if brk:
         before = [s for s in steps if s < brk[0]]

@@ -49,13 +49,16 @@ def _pairs(tree, cut):
     return p[np.lexsort((p[:, 1], p[:, 0]))]
 
 
-def _min_image(d, L):
+def min_image(d, L):
+    """Closest periodic image of separations d in a box of edges L, in
+    float64 and bit-for-bit reproducible (the packings are): not MDAnalysis's
+    minimize_vectors, which keeps the box in float32."""
     return d - L * np.round(d / L)
 
 
 def _forces(x, r, pairs, L):
     i, j = pairs[:, 0], pairs[:, 1]
-    d = _min_image(x[j] - x[i], L)
+    d = min_image(x[j] - x[i], L)
     dist = np.sqrt(np.einsum("ij,ij->i", d, d))
     ov = r[i] + r[j] - dist
     m = ov > 0
@@ -88,7 +91,7 @@ def fire_relax(x, r, pinned, L, ftol=1e-7, max_iter=40000, verbose=False):
     it = 0
     e = 0.0
     for it in range(1, max_iter + 1):
-        if np.max(np.abs(_min_image(x - xref, L))) > 0.45 * skin:
+        if np.max(np.abs(min_image(x - xref, L))) > 0.45 * skin:
             x = np.mod(x, L)
             xref = x.copy()
             pairs = _pairs(cKDTree(x, boxsize=L), cut)
@@ -195,7 +198,7 @@ def random_packing(grading, width, height, seed, phi0=0.84, pinned=None, pinned_
     # remove every overlap by one common radius factor
     tree = cKDTree(xs, boxsize=Ls)
     pairs = _pairs(tree, 2 * float(rs.max()) * grow * 1.01)
-    dvec = _min_image(xs[pairs[:, 1]] - xs[pairs[:, 0]], Ls)
+    dvec = min_image(xs[pairs[:, 1]] - xs[pairs[:, 0]], Ls)
     dist = np.hypot(dvec[:, 0], dvec[:, 1])
     rg = np.where(pinned_mask, rs, rs * grow)
     s = float(np.min(dist / (rg[pairs[:, 0]] + rg[pairs[:, 1]]))) if len(pairs) else 1.0
@@ -223,7 +226,7 @@ def _remove_pinned_overlaps(pk):
     xs = np.mod(pk.x - [pk.box[0], pk.box[2]], L)
     tree = cKDTree(xs, boxsize=L)
     pairs = _pairs(tree, 2 * float(pk.r.max()))
-    d = _min_image(xs[pairs[:, 1]] - xs[pairs[:, 0]], L)
+    d = min_image(xs[pairs[:, 1]] - xs[pairs[:, 0]], L)
     dist = np.hypot(d[:, 0], d[:, 1])
     for (i, j), dd in zip(pairs, dist):
         if pk.r[i] + pk.r[j] > dd:
