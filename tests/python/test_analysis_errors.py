@@ -27,17 +27,7 @@ LINES_PER_FRAME = 9 + N
 
 
 def make_inputs(d: Path, nframes: int = 3):
-    pos = synth.hex_positions(5, 2)
-    ids = np.arange(1, N + 1)
-    types = np.ones(N, np.int64)
-    radius = np.full(N, 0.5)
-    bonds = synth.lattice_bonds(pos, 1.01)
-    synth.write_data(d / "s.data", ids, types, pos, radius, np.ones(N), bonds)
-    with open(d / "a.dump", "w") as f:
-        for k in range(nframes):
-            synth.write_atom_frame(f, 100 * k, ids, types, pos, radius, np.zeros((N, 2)),
-                                   rng=np.random.default_rng(k))
-    return ids, pos, bonds
+    return synth.write_patch(d, 5, 2, nframes)       # N = 10 atoms
 
 
 def lines(p: Path) -> list[str]:

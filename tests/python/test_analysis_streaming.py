@@ -21,13 +21,8 @@ NX, NY = 50, 40            # 2000 discs
 
 
 def write_run(d: Path, nframes: int, per_file: bool = False):
-    pos = synth.hex_positions(NX, NY)
+    ids, types, pos, radius, bonds = synth.write_patch_data(d / "r.data", NX, NY)
     n = len(pos)
-    ids = np.arange(1, n + 1)
-    types = np.ones(n, np.int64)
-    radius = np.full(n, 0.5)
-    bonds = synth.lattice_bonds(pos, 1.01)
-    synth.write_data(d / "r.data", ids, types, pos, radius, np.ones(n), bonds)
     rng = np.random.default_rng(0)
     y_cut = pos[:, 1].mean()
     cut = (pos[bonds[:, 0], 1] < y_cut) != (pos[bonds[:, 1], 1] < y_cut)

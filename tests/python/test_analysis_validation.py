@@ -33,18 +33,10 @@ def write_inputs(d: Path, bad: str | None, column: int = 0) -> dict:
     """Data file, breakage log and an atom dump of 3 frames (steps 0, 100,
     200), written sorted by id; with `bad` ('nan', '-nan', 'inf') the
     coordinate `column` (0: x, 1: y) of atom BAD_ID in the frame at step 100."""
-    pos = synth.hex_positions(5, 2)
-    ids = np.arange(1, N + 1)
-    types = np.ones(N, np.int64)
-    radius = np.full(N, 0.5)
-    bonds = synth.lattice_bonds(pos, 1.01)
-    synth.write_data(d / "s.data", ids, types, pos, radius, np.ones(N), bonds)
+    ids, pos, bonds = synth.write_patch(d, 5, 2, 3, shuffle=False)
     b = bonds[:2]
     synth.write_breaklog(d / "breaks.log", np.array([50, 150]), ids[b[:, 0]], ids[b[:, 1]],
                          pos[b[:, 0], 0], pos[b[:, 0], 1], np.array([1, 2]))
-    with open(d / "a.dump", "w") as f:
-        for k in range(3):
-            synth.write_atom_frame(f, 100 * k, ids, types, pos, radius, np.zeros((N, 2)))
     line = None
     if bad is not None:
         ls = (d / "a.dump").read_text().splitlines(keepends=True)
@@ -169,6 +161,17 @@ def bad_breaks(tmp_path, w, kind: str) -> Path:
     return path
 
 
+def breaks_command(d: Path, name: str, data: Path, log: Path, capsys) -> tuple[int, str]:
+    """Exit status and stderr of `cracks` or `summary` on the data file, the
+    atom dump of d and the breakage log."""
+    args = [name, "--data", str(data), "--dump", str(d / "a.dump"), "--breaks", str(log),
+            "--quiet", "--no-progress"]
+    if name == "cracks":
+        args += ["-o", str(d / "c.png"), "--directions", "data"]
+    rc = cli(args)
+    return rc, capsys.readouterr().err
+
+
 @pytest.mark.parametrize("kind,message", [("bond", "the break of bond 1-10 at step 70 is "
                                                     "not a bond of"),
                                            ("atom", "atom id 99 is not an atom of")])
@@ -177,12 +180,7 @@ def test_cracks_and_summary_validate_breaks_alike(tmp_path, capsys, kind, messag
     log = bad_breaks(tmp_path, w, kind)
     errors = {}
     for name in ("cracks", "summary"):
-        args = [name, "--data", str(tmp_path / "s.data"), "--dump", str(tmp_path / "a.dump"),
-                "--breaks", str(log), "--quiet", "--no-progress"]
-        if name == "cracks":
-            args += ["-o", str(tmp_path / "c.png"), "--directions", "data"]
-        rc = cli(args)
-        err = capsys.readouterr().err
+        rc, err = breaks_command(tmp_path, name, tmp_path / "s.data", log, capsys)
         assert rc == 2, (name, err)
         errors[name] = err.split("error: ", 1)[1]
     assert errors["cracks"] == errors["summary"]
@@ -200,8 +198,5 @@ def test_break_before_the_data_file_is_accepted_by_both(tmp_path, capsys):
     synth.write_breaklog(log, np.array([50, 70]), ids[bonds[:2, 0]], ids[bonds[:2, 1]],
                          np.zeros(2), np.zeros(2), np.array([1, 2]))
     for name in ("cracks", "summary"):
-        args = [name, "--data", str(tmp_path / "t.data"), "--dump", str(tmp_path / "a.dump"),
-                "--breaks", str(log), "--quiet", "--no-progress"]
-        if name == "cracks":
-            args += ["-o", str(tmp_path / "c.png"), "--directions", "data"]
-        assert cli(args) == 0, capsys.readouterr().err
+        rc, err = breaks_command(tmp_path, name, tmp_path / "t.data", log, capsys)
+        assert rc == 0, (name, err)

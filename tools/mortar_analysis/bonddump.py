@@ -19,6 +19,7 @@ import numpy as np
 
 from .dumpfile import DumpIndex, FrameInfo, read_rows
 from .errors import AnalysisError, require_file
+from .thermo import numbered_lines
 
 BOND_FIELDS = ("id1", "id2", "xmid", "ymid", "fn", "fs", "type")
 BREAK_FIELDS = ("step", "id1", "id2", "x", "y", "mode", "fn", "fs", "type")
@@ -172,12 +173,9 @@ def read_breaklog(path: str | Path) -> BreakLog:
     comments: list[str] = []
     step, id1, id2, x, y, mode, fn, fs, typ, where = ([] for _ in range(10))
     with open(path, "r", errors="replace") as f:
-        for lineno, raw in enumerate(f, 1):
-            s = raw.strip()
-            if not s:
-                continue
+        for lineno, s in numbered_lines(f):
             if s.startswith("#"):
-                comments.append(raw.rstrip("\r\n"))
+                comments.append(s)
                 continue
             t = s.split()
             if len(t) != 9:

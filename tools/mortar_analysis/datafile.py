@@ -201,19 +201,18 @@ def read_layout(path: str | Path) -> DataLayout:
         if m:
             counts[m.group(2)] = int(m.group(1))
             continue
-        m = re.match(r"^(\S+)\s+(\S+)\s+([xyz])lo\s+[xyz]hi$", text)
-        if m:
+        edge = re.match(r"^(\S+)\s+(\S+)\s+([xyz])lo\s+[xyz]hi$", text)
+        tilts = re.match(r"^(\S+)\s+(\S+)\s+(\S+)\s+xy\s+xz\s+yz$", text)
+        if edge or tilts:
+            words = edge.groups()[:2] if edge else tilts.groups()
             try:
-                box_rows[m.group(3)] = (float(m.group(1)), float(m.group(2)))
+                nums = tuple(float(v) for v in words)
             except ValueError:
                 raise AnalysisError(f"malformed box line {text!r}", path, lineno) from None
-            continue
-        m = re.match(r"^(\S+)\s+(\S+)\s+(\S+)\s+xy\s+xz\s+yz$", text)
-        if m:
-            try:
-                tilt = tuple(float(v) for v in m.groups())  # type: ignore[assignment]
-            except ValueError:
-                raise AnalysisError(f"malformed tilt line {text!r}", path, lineno) from None
+            if edge:
+                box_rows[edge.group(3)] = nums  # type: ignore[assignment]
+            else:
+                tilt = nums  # type: ignore[assignment]
     m = re.search(r"timestep\s*=\s*(\d+)", title)
     return DataLayout(path, title, int(m.group(1)) if m else 0, counts, box_rows, tilt,
                       comments, sections)

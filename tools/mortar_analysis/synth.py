@@ -63,6 +63,35 @@ def write_data(path: str | Path, ids: np.ndarray, types: np.ndarray, pos: np.nda
     return path
 
 
+def write_patch_data(path: str | Path, nx: int, ny: int
+                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Data file of a hex patch of nx x ny discs (radius 0.5, mass 1, type
+    1, bonds to the nearest neighbours). Returns (ids, types, positions,
+    radii, 0-based bond pairs)."""
+    pos = hex_positions(nx, ny)
+    n = len(pos)
+    ids = np.arange(1, n + 1)
+    types = np.ones(n, np.int64)
+    radius = np.full(n, 0.5)
+    bonds = lattice_bonds(pos, 1.01)
+    write_data(path, ids, types, pos, radius, np.ones(n), bonds)
+    return ids, types, pos, radius, bonds
+
+
+def write_patch(d: str | Path, nx: int, ny: int, nframes: int = 3, every: int = 100,
+                shuffle: bool = True) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The patch of :func:`write_patch_data` at rest: d/s.data and d/a.dump
+    (`nframes` frames, steps 0, every, ...; rows shuffled per frame unless
+    not `shuffle`). Returns (ids, positions, 0-based bond pairs)."""
+    d = Path(d)
+    ids, types, pos, radius, bonds = write_patch_data(d / "s.data", nx, ny)
+    with open(d / "a.dump", "w") as f:
+        for k in range(nframes):
+            write_atom_frame(f, every * k, ids, types, pos, radius, np.zeros((len(ids), 2)),
+                             rng=np.random.default_rng(k) if shuffle else None)
+    return ids, pos, bonds
+
+
 def _header(f: IO[str], step: int, n: int, kind: str, box, columns: Sequence[str]) -> None:
     f.write(f"ITEM: TIMESTEP\n{step}\nITEM: NUMBER OF {kind}\n{n}\n")
     f.write("ITEM: BOX BOUNDS mm mm pp\n")

@@ -7,7 +7,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Iterable
+from typing import Iterable, Iterator
 
 import numpy as np
 
@@ -25,6 +25,15 @@ KEYWORDS = {"step": "Step", "elapsed": "Elapsed", "time": "Time", "dt": "Dt", "c
 
 def _isnum(tok: str) -> bool:
     return bool(_NUM.match(tok))
+
+
+def numbered_lines(lines: Iterable[str]) -> Iterator[tuple[int, str]]:
+    """(1-based line number, the line stripped) of the lines that are not
+    blank: the walk every text-table reader of the package makes."""
+    for lineno, raw in enumerate(lines, 1):
+        text = raw.strip()
+        if text:
+            yield lineno, text
 
 
 @dataclass
@@ -82,10 +91,8 @@ def parse_log(lines: Iterable[str], source: str = "<log text>") -> list[Table]:
             arr = np.array(rows, dtype=float).reshape(-1, len(names))
             blocks.append(Table(source, names, arr, np.array(where, dtype=np.int64)))
 
-    for lineno, raw in enumerate(lines, 1):
+    for lineno, raw in numbered_lines(lines):
         words = raw.split()
-        if not words:
-            continue
         if words[0] == "Step" and not any(_isnum(w) for w in words):
             close()
             names, rows, where = words, [], []
@@ -203,10 +210,7 @@ def read_table(path: str | Path) -> Table:
     rows: list[list[float]] = []
     lines: list[int] = []
     with open(path, "r", errors="replace") as f:
-        for lineno, raw in enumerate(f, 1):
-            s = raw.strip()
-            if not s:
-                continue
+        for lineno, s in numbered_lines(f):
             if s.startswith("#"):
                 if not rows:
                     names = s.lstrip("#").split()
