@@ -53,12 +53,7 @@ class LammpsError(RuntimeError):
 
 
 # thermo_style custom keyword -> header word printed by LAMMPS (29Sep2021)
-THERMO_HEADER = {
-    "step": "Step", "ke": "KinEng", "pe": "PotEng", "etotal": "TotEng", "ebond": "E_bond",
-    "epair": "E_pair", "bonds": "Bonds", "atoms": "Atoms", "temp": "Temp", "press": "Press",
-    "vol": "Volume", "pxx": "Pxx", "pyy": "Pyy", "pzz": "Pzz", "pxy": "Pxy", "pxz": "Pxz",
-    "pyz": "Pyz", "time": "Time", "dt": "Dt", "lx": "Lx", "ly": "Ly",
-}
+THERMO_HEADER = _thermo.KEYWORDS
 
 
 class Run:
@@ -230,6 +225,12 @@ def data_file_counts(path):
     section as lists of words, of a data file."""
     layout = _datafile.read_layout(path)
     return dict(layout.counts), {name: layout.rows(name) for name in layout.sections}
+
+
+def table(path):
+    """The numbers of a column table (fix print file with a '#' title
+    line) as a 2D array (mortar_analysis.thermo.read_table)."""
+    return _thermo.read_table(path).data
 
 
 def minimum_image(d, lengths, periodic):

@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 import experiments_common as ec
+import mortar_testlib as mt
 
 
 @pytest.fixture(scope="module")
@@ -23,7 +24,7 @@ def run(tmp_path_factory):
 
 
 def test_elastic_stage_then_peak_then_softening(run):
-    ss = np.loadtxt(run.path("stress_strain.txt"))
+    ss = mt.table(run.path("stress_strain.txt"))
     strain, stress, broken = ss[:, 0], ss[:, 1], ss[:, 2]
     ipk = int(np.argmax(stress))
     peak = stress[ipk]

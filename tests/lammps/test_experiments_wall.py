@@ -19,6 +19,7 @@ import numpy as np
 import pytest
 
 import experiments_common as ec
+import mortar_testlib as mt
 
 
 @pytest.fixture(scope="module")
@@ -30,7 +31,7 @@ def run(tmp_path_factory):
 def phases(run):
     b = ec.broken_bonds(run.dir)
     dt = float(re.search(r"dt = ([0-9.eE+-]+) s", run.log).group(1))
-    ld = np.loadtxt(run.path("load_disp.txt"))
+    ld = mt.table(run.path("load_disp.txt"))
     t = b["step"] * dt
     F = np.interp(t, ld[:, 0], ld[:, 1])
     return b, t, F

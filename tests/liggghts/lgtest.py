@@ -28,6 +28,7 @@ LMP = mt.LMP
 
 EngineError = mt.LammpsError
 parse_breaklog = mt.parse_breaklog
+table = mt.table
 rel = mt.rel
 
 

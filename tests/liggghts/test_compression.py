@@ -37,7 +37,7 @@ def run_deck(engine, workdir, np_=1, variables=None, deck=None):
     v.update(variables or {})
     r = lg.run(engine, None, workdir, np_=np_, variables=v, input_path=deck, timeout=900,
                logname="log.txt")
-    ss = np.loadtxt(workdir / "stress_strain.txt")
+    ss = lg.table(workdir / "stress_strain.txt")
     return dict(run=r, ss=ss, breaks=lg.parse_breaklog(workdir / "breaks.log"))
 
 

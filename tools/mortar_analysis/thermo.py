@@ -20,7 +20,8 @@ KEYWORDS = {"step": "Step", "elapsed": "Elapsed", "time": "Time", "dt": "Dt", "c
             "temp": "Temp", "press": "Press", "pe": "PotEng", "ke": "KinEng", "etotal": "TotEng",
             "enthalpy": "Enthalpy", "evdwl": "E_vdwl", "ecoul": "E_coul", "epair": "E_pair",
             "ebond": "E_bond", "atoms": "Atoms", "bonds": "Bonds", "vol": "Volume",
-            "lx": "Lx", "ly": "Ly", "lz": "Lz", "pxx": "Pxx", "pyy": "Pyy", "pxy": "Pxy"}
+            "lx": "Lx", "ly": "Ly", "lz": "Lz", "pxx": "Pxx", "pyy": "Pyy", "pzz": "Pzz",
+            "pxy": "Pxy", "pxz": "Pxz", "pyz": "Pyz"}
 
 
 def _isnum(tok: str) -> bool:
