@@ -107,7 +107,11 @@ def minimum_image(d: np.ndarray, lengths: Sequence[float], periodic: Sequence[bo
     else:
         box = triclinic_box(np.array([edge[0], 0.0, 0.0]), np.array([tilt, edge[1], 0.0]),
                             np.array([0.0, 0.0, edge[2]]))
-    return minimize_vectors(v, box)[:, :d.shape[1]]
+    out = minimize_vectors(v, box)[:, :d.shape[1]]
+    for k in range(d.shape[1]):       # (MDAnalysis returns L * (d / L) there)
+        if not (k < len(periodic) and periodic[k]):
+            out[:, k] = d[:, k]
+    return out
 
 
 @dataclass(frozen=True)
