@@ -381,14 +381,8 @@ def topology_from_dumps(atoms: FrameInfo, bonds: FrameInfo | None,
     check_finite_xy(xy, col["id"], atoms.path, atoms.data_line + np.arange(len(xy)),
                     f"in the frame at step {atoms.step}")
     pos = xy[order]
-    radius = mass = None
-    if "radius" in col:
-        radius = col["radius"][order]
-    elif "diameter" in col:
-        radius = 0.5 * col["diameter"][order]
-    if "mass" in col:
-        mass = col["mass"][order]
-    elif radius is not None:
+    radius, mass = radius_mass_columns(col, order)
+    if mass is None and radius is not None:
         mass = density * math.pi * radius ** 2
     if bonds is not None:
         bt = bond_table(bonds)
@@ -403,6 +397,20 @@ def topology_from_dumps(atoms: FrameInfo, bonds: FrameInfo | None,
         timestep = atoms.step
     k = np.lexsort((b[:, 1], b[:, 0])) if len(b) else np.empty(0, np.int64)
     return Topology(src, timestep, ids, types, pos, radius, mass, b[k], btypes[k], atoms.box)
+
+
+def radius_mass_columns(col: dict[str, np.ndarray], order: np.ndarray
+                        ) -> tuple[np.ndarray | None, np.ndarray | None]:
+    """Disc radius (a radius or diameter column) and mass (a mass column) of
+    a dump frame's columns, rows in `order`; None for what it lacks."""
+    radius = mass = None
+    if "radius" in col:
+        radius = col["radius"][order]
+    elif "diameter" in col:
+        radius = 0.5 * col["diameter"][order]
+    if "mass" in col:
+        mass = col["mass"][order]
+    return radius, mass
 
 
 def _xy(col: dict[str, np.ndarray], info: FrameInfo, coords: str = "auto") -> np.ndarray:

@@ -24,7 +24,7 @@ from typing import Iterable, Iterator, Sequence
 
 import numpy as np
 
-from .datafile import Topology, _xy, check_finite_xy, import_mdanalysis
+from .datafile import Topology, _xy, check_finite_xy, import_mdanalysis, radius_mass_columns
 from .dumpfile import Box, DumpIndex, FrameInfo, may_hold_nonfinite, read_columns
 from .errors import AnalysisError
 
@@ -138,12 +138,7 @@ class AtomTrajectory:
         top = self.topology
         radius = mass = None
         if col is not None and order is not None:
-            if "radius" in col:
-                radius = col["radius"][order]
-            elif "diameter" in col:
-                radius = 0.5 * col["diameter"][order]
-            if "mass" in col:
-                mass = col["mass"][order]
+            radius, mass = radius_mass_columns(col, order)
         if radius is None and top is not None:
             radius = top.radius
         if radius is None:
