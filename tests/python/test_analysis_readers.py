@@ -1,9 +1,10 @@
 """tools/mortar_analysis as the project's one reader of run outputs (the
 tests, tools/calibrate, scenes and bench use it): thermo blocks of LAMMPS
 and LIGGGHTS logs (nan rows, repeated header words, a run that stopped),
-'Loop time of' lines and the timing breakdown, dumps in file order, a
-breakage log as written, a data file's layout, and the closest periodic
-image (MDAnalysis minimize_vectors) against a brute-force search."""
+the runs' 'Loop time of', CPU-use and memory lines and the timing
+breakdown, dumps in file order, a breakage log as written, a data file's
+layout, and the closest periodic image (MDAnalysis minimize_vectors)
+against a brute-force search."""
 from __future__ import annotations
 
 import itertools
@@ -22,6 +23,7 @@ from mortar_analysis import (AnalysisError, loops, minimum_image, parse_log,  # 
                              timing_breakdown)
 
 LOG = """LAMMPS (29 Sep 2021 - Update 2)
+Per MPI rank memory allocation (min/avg/max) = 1.5 | 2.25 | 3 Mbytes
 Step Temp v_a c_a
 0 1 2 3
 10 nan 2 3
@@ -29,6 +31,8 @@ Step Temp v_a c_a
 WARNING: something (src/x.cpp:1)
 30 -inf 2 3
 Loop time of 0.25 on 2 procs for 30 steps with 400 atoms
+
+95.5% CPU use with 2 MPI tasks x 1 OpenMP threads
 
 Performance: 1 tau/day
 
@@ -55,7 +59,7 @@ def test_thermo_blocks_keep_nan_rows_positions_and_a_stopped_run():
     assert first.col("Step").tolist() == [0, 10, 30]           # the short row is skipped
     t = first.col("Temp")
     assert t[0] == 1 and np.isnan(t[1]) and t[2] == -np.inf    # nan and inf rows are kept
-    assert first.lines.tolist() == [3, 4, 7]
+    assert first.lines.tolist() == [4, 5, 8]
     # a repeated header word (LIGGGHTS drops v_/c_/f_) is kept by position;
     # the block that an ERROR ended is kept
     assert second.data[:, 2].tolist() == [1.5, 1.5] and second.data[:, 3].tolist() == [2.5, 2.5]
@@ -64,7 +68,8 @@ def test_thermo_blocks_keep_nan_rows_positions_and_a_stopped_run():
 
 def test_loops_and_timing_breakdown():
     (loop,) = loops(LOG)
-    assert (loop.seconds, loop.procs, loop.steps, loop.atoms, loop.line) == (0.25, 2, 30, 400, 8)
+    assert (loop.seconds, loop.procs, loop.steps, loop.atoms, loop.line) == (0.25, 2, 30, 400, 9)
+    assert loop.cpu_use == 95.5 and loop.memory_mb == (1.5, 2.25, 3.0)
     timing = timing_breakdown(LOG)
     assert list(timing) == ["Pair", "Bond", "Other"]
     assert timing["Bond"]["avg time"] == 0.02 and timing["Bond"]["%CPU"] == 98.0

@@ -39,6 +39,7 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import bench_bonds  # noqa: E402  (the lattice deck and the log parser)
+from mortar_analysis import thermo  # noqa: E402  (bench_bonds put tools/ on sys.path)
 
 ROOT = bench_bonds.ROOT
 
@@ -55,9 +56,7 @@ GRAN = (f"pair_style      gran/hooke/history {bench_bonds.KN} NULL 0.0 NULL 0.5 
 NO_PAIR = "pair_style      none\n"
 BOUNDARY = "boundary        m m p\n"
 DIAMETER = "set             group all diameter 1.0\n"
-CPU_USE = re.compile(r"([0-9.]+)% CPU use with")
 TIMED_MARK = "# no pair forces in the timed runs\n"
-MEMORY = re.compile(r"Per MPI rank memory allocation \(min/avg/max\) = ([0-9.]+) \| ([0-9.]+) \| ([0-9.]+) Mbytes")
 MAXRSS = re.compile(r"Maximum resident set size \(kbytes\): (\d+)")
 
 
@@ -105,13 +104,13 @@ def run(args, name, deck, np_, workdir):
         print(f"note: {name} exited with {proc.returncode} after a complete log: "
               + " | ".join(proc.stdout.splitlines()[-3:])[:300], flush=True)
     r = bench_bonds.parse_log(text)
-    mem = MEMORY.findall(text)
-    r["mem_max_mb"] = float(mem[-1][2]) if mem else None
-    r["mem_avg_mb"] = float(mem[-1][1]) if mem else None
+    mem = [loop.memory_mb for loop in thermo.loops(text) if loop.memory_mb is not None]
+    r["mem_max_mb"] = mem[-1][2] if mem else None
+    r["mem_avg_mb"] = mem[-1][1] if mem else None
     m = MAXRSS.search(proc.stdout)
     r["maxrss_mb"] = int(m.group(1)) / 1024.0 if m else None
-    cpu = CPU_USE.findall(text)
-    r["cpu_use"] = float(cpu[-1]) if cpu else None
+    cpu = [loop.cpu_use for loop in thermo.loops(text) if loop.cpu_use is not None]
+    r["cpu_use"] = cpu[-1] if cpu else None
     # timer full: "Section | min | avg | max | %varavg | %CPU | %total"
     r["cpu_s"] = {name: row["avg time"] * row["%CPU"] / 100.0
                   for name, row in r["timing"].items()

@@ -5,7 +5,7 @@ the columns)."""
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Iterable, Iterator
 
@@ -120,26 +120,44 @@ def read_log_blocks(path: str | Path) -> list[Table]:
 
 @dataclass(frozen=True)
 class Loop:
-    """A 'Loop time of T on P procs for S steps with N atoms' line."""
+    """One run as its log sums it up: the 'Loop time of T on P procs for S
+    steps with N atoms' line, the 'X% CPU use with ...' line after it and
+    the run's 'Per MPI rank memory allocation (min/avg/max)' line (None
+    where the log has none)."""
 
     seconds: float
     procs: int
     steps: int
     atoms: int
     line: int
+    cpu_use: float | None = None
+    memory_mb: tuple[float, float, float] | None = None
 
 
 _LOOP = re.compile(r"^Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms")
+_CPU_USE = re.compile(r"^([0-9.]+)% CPU use with")
+_MEMORY = re.compile(r"^Per MPI rank memory allocation \(min/avg/max\) = (\S+) \| (\S+) \| "
+                     r"(\S+) Mbytes")
 
 
 def loops(text: str) -> list[Loop]:
-    """The 'Loop time of' lines of a log's text, one per run."""
-    out = []
+    """The runs of a log's text, one :class:`Loop` per 'Loop time of' line."""
+    out: list[Loop] = []
+    memory = None
     for lineno, raw in enumerate(text.splitlines(), 1):
+        m = _MEMORY.match(raw)
+        if m:
+            memory = (float(m.group(1)), float(m.group(2)), float(m.group(3)))
+            continue
         m = _LOOP.match(raw)
         if m:
             out.append(Loop(float(m.group(1)), int(m.group(2)), int(m.group(3)),
-                            int(m.group(4)), lineno))
+                            int(m.group(4)), lineno, None, memory))
+            memory = None
+            continue
+        m = _CPU_USE.match(raw)
+        if m and out and out[-1].cpu_use is None:
+            out[-1] = replace(out[-1], cpu_use=float(m.group(1)))
     return out
 
 
