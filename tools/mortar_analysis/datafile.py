@@ -116,6 +116,23 @@ class Topology:
         return k
 
 
+def check_finite_xy(xy: np.ndarray, ids: np.ndarray, path: str | Path,
+                    lines: np.ndarray | int, where: str) -> None:
+    """AnalysisError naming the file, the line, `where` (e.g. "in the frame
+    at step 100") and the atom id of the first non-finite coordinate of
+    `xy` (rows in file order; `lines`: the line of each row, or one line
+    for all)."""
+    bad = ~np.isfinite(xy)
+    if not bad.any():
+        return
+    row, axis = np.argwhere(bad)[0]
+    line = int(lines if np.isscalar(lines) else np.asarray(lines)[row])
+    nbad = int(np.count_nonzero(bad.any(axis=1)))
+    raise AnalysisError(f"the coordinates of atom {int(ids[row])} {where} are not finite: "
+                        f"{'xy'[axis]} = {float(xy[row, axis])} ({nbad} atom(s) with a non-finite "
+                        f"coordinate; the run probably became unstable)", path, line)
+
+
 def pair_keys(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """One int64 per unordered pair of atom ids."""
     lo = np.minimum(a, b).astype(np.int64)
@@ -123,22 +140,46 @@ def pair_keys(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return (lo << 32) | hi
 
 
-def _split_sections(path: Path) -> tuple[list[tuple[int, str]], dict[str, tuple[int, str,
-                                                                              list[tuple[int, str]]]]]:
-    """Header lines and {section: (line of the title, title comment, [(line, text)])}."""
+@dataclass
+class DataLayout:
+    """A data file as laid out, nothing converted but the header: the title
+    line, the header's counts ('N atoms', 'N bond types', ...), box lines
+    and comment lines, and each section's title line, title comment and
+    (line, text) rows (comments stripped)."""
+
+    path: Path
+    title: str
+    timestep: int
+    counts: dict[str, int]
+    box_rows: dict[str, tuple[float, float]]
+    tilt: tuple[float, float, float]
+    comments: list[str]
+    sections: dict[str, tuple[int, str, list[tuple[int, str]]]]
+
+    def rows(self, name: str) -> list[list[str]]:
+        """The rows of a section split into words ([] when it is missing)."""
+        return [t.split() for _, t in self.sections.get(name, (0, "", []))[2]]
+
+
+def read_layout(path: str | Path) -> DataLayout:
+    """The layout of a LAMMPS data file (see :class:`DataLayout`); raises on
+    a section given twice or a malformed box line."""
+    path = require_file(path, "data file")
     header: list[tuple[int, str]] = []
+    comments: list[str] = []
     sections: dict[str, tuple[int, str, list[tuple[int, str]]]] = {}
     current: str | None = None
+    title = ""
     with open(path, "r", errors="replace") as f:
-        first = True
         for lineno, raw in enumerate(f, 1):
-            if first:          # the title line
-                first = False
-                header.append((lineno, raw.rstrip("\n")))
+            if lineno == 1:          # the title line
+                title = raw.rstrip("\r\n")
                 continue
             body, _, comment = raw.partition("#")
             text = body.strip()
             if not text:
+                if current is None and comment.strip():
+                    comments.append(raw.strip())
                 continue
             if text in _SECTIONS:
                 if text in sections:
@@ -150,7 +191,31 @@ def _split_sections(path: Path) -> tuple[list[tuple[int, str]], dict[str, tuple[
                 header.append((lineno, text))
             else:
                 sections[current][2].append((lineno, text))
-    return header, sections
+    counts: dict[str, int] = {}
+    box_rows: dict[str, tuple[float, float]] = {}
+    tilt = (0.0, 0.0, 0.0)
+    for lineno, text in header:
+        m = re.match(r"^(\d+)\s+(atoms|bonds|angles|dihedrals|impropers|atom types|bond types|"
+                     r"angle types|dihedral types|improper types|extra bond per atom|"
+                     r"extra special per atom)$", text)
+        if m:
+            counts[m.group(2)] = int(m.group(1))
+            continue
+        edge = re.match(r"^(\S+)\s+(\S+)\s+([xyz])lo\s+[xyz]hi$", text)
+        tilts = re.match(r"^(\S+)\s+(\S+)\s+(\S+)\s+xy\s+xz\s+yz$", text)
+        if edge or tilts:
+            words = edge.groups()[:2] if edge else tilts.groups()
+            try:
+                nums = tuple(float(v) for v in words)
+            except ValueError:
+                raise AnalysisError(f"malformed box line {text!r}", path, lineno) from None
+            if edge:
+                box_rows[edge.group(3)] = nums  # type: ignore[assignment]
+            else:
+                tilt = nums  # type: ignore[assignment]
+    m = re.search(r"timestep\s*=\s*(\d+)", title)
+    return DataLayout(path, title, int(m.group(1)) if m else 0, counts, box_rows, tilt,
+                      comments, sections)
 
 
 def _table(path: Path, name: str, rows: list[tuple[int, str]], ncols: Sequence[int]) -> np.ndarray:
@@ -183,28 +248,10 @@ def _table(path: Path, name: str, rows: list[tuple[int, str]], ncols: Sequence[i
 def read_data(path: str | Path, atom_style: str | None = None,
               use_mdanalysis: bool = True) -> Topology:
     """Topology from a LAMMPS data file (see module doc)."""
-    path = require_file(path, "data file")
-    header, sections = _split_sections(path)
-    counts: dict[str, int] = {}
-    box_rows: dict[str, tuple[float, float]] = {}
-    tilt = (0.0, 0.0, 0.0)
-    for lineno, text in header[1:]:
-        m = re.match(r"^(\d+)\s+(atoms|bonds|atom types|bond types)$", text)
-        if m:
-            counts[m.group(2)] = int(m.group(1))
-            continue
-        m = re.match(r"^(\S+)\s+(\S+)\s+([xyz])lo\s+[xyz]hi$", text)
-        if m:
-            try:
-                box_rows[m.group(3)] = (float(m.group(1)), float(m.group(2)))
-            except ValueError:
-                raise AnalysisError(f"malformed box line {text!r}", path, lineno) from None
-            continue
-        m = re.match(r"^(\S+)\s+(\S+)\s+(\S+)\s+xy\s+xz\s+yz$", text)
-        if m:
-            tilt = tuple(float(v) for v in m.groups())  # type: ignore[assignment]
-    m = re.search(r"timestep\s*=\s*(\d+)", header[0][1]) if header else None
-    timestep = int(m.group(1)) if m else 0
+    lay = read_layout(path)
+    path, counts, sections, box_rows, tilt = lay.path, lay.counts, lay.sections, lay.box_rows, \
+        lay.tilt
+    timestep = lay.timestep
     if "atoms" not in counts:
         raise AnalysisError("not a LAMMPS data file: no 'N atoms' line in the header", path)
     if "Atoms" not in sections:
@@ -222,6 +269,8 @@ def read_data(path: str | Path, atom_style: str | None = None,
                             path, a_rows[0][0])
     c = {name: arr[:, k] for k, name in enumerate(cols)}
     ids = c["id"].astype(np.int64)
+    check_finite_xy(np.column_stack([c["x"], c["y"]]), ids, path,
+                    np.array([ln for ln, _ in a_rows]), "in the Atoms section")
     order = np.argsort(ids, kind="stable")
     if np.any(np.diff(ids[order]) == 0):
         dup = ids[order][np.flatnonzero(np.diff(ids[order]) == 0)[0]]
@@ -329,15 +378,11 @@ def topology_from_dumps(atoms: FrameInfo, bonds: FrameInfo | None,
     ids = ids[order]
     types = col["type"].astype(np.int64)[order] if "type" in col else np.ones(len(ids), np.int64)
     xy = _xy(col, atoms)
+    check_finite_xy(xy, col["id"], atoms.path, atoms.data_line + np.arange(len(xy)),
+                    f"in the frame at step {atoms.step}")
     pos = xy[order]
-    radius = mass = None
-    if "radius" in col:
-        radius = col["radius"][order]
-    elif "diameter" in col:
-        radius = 0.5 * col["diameter"][order]
-    if "mass" in col:
-        mass = col["mass"][order]
-    elif radius is not None:
+    radius, mass = radius_mass_columns(col, order)
+    if mass is None and radius is not None:
         mass = density * math.pi * radius ** 2
     if bonds is not None:
         bt = bond_table(bonds)
@@ -352,6 +397,20 @@ def topology_from_dumps(atoms: FrameInfo, bonds: FrameInfo | None,
         timestep = atoms.step
     k = np.lexsort((b[:, 1], b[:, 0])) if len(b) else np.empty(0, np.int64)
     return Topology(src, timestep, ids, types, pos, radius, mass, b[k], btypes[k], atoms.box)
+
+
+def radius_mass_columns(col: dict[str, np.ndarray], order: np.ndarray
+                        ) -> tuple[np.ndarray | None, np.ndarray | None]:
+    """Disc radius (a radius or diameter column) and mass (a mass column) of
+    a dump frame's columns, rows in `order`; None for what it lacks."""
+    radius = mass = None
+    if "radius" in col:
+        radius = col["radius"][order]
+    elif "diameter" in col:
+        radius = 0.5 * col["diameter"][order]
+    if "mass" in col:
+        mass = col["mass"][order]
+    return radius, mass
 
 
 def _xy(col: dict[str, np.ndarray], info: FrameInfo, coords: str = "auto") -> np.ndarray:
