@@ -367,3 +367,11 @@ def test_single_agrees_with_compute(patch, wd):
             fn = by_pair[tuple(sorted((int(a), int(b))))][2]
             # bond/local's force is -dE/dr: the normal spring's -fn
             assert f == pytest.approx(-fn, rel=1e-12, abs=1e-15)
+
+
+def test_mortar_analysis_reads_a_data_file_with_the_history_section(patch, wd):
+    mt.run_lammps(patch_deck() + "fix m all mortar data yes\nwrite_data p2.data\n", wd,
+                  files=patch["files"])
+    from mortar_analysis import datafile
+    data = datafile.read_data(wd / "p2.data")
+    assert len(data.bonds) == len(patch["before"])

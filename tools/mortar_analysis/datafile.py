@@ -16,6 +16,7 @@ from __future__ import annotations
 import io
 import math
 import re
+import tempfile
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
@@ -48,7 +49,9 @@ _SECTIONS = {"Atoms", "Velocities", "Masses", "Bonds", "Angles", "Dihedrals", "I
              "Bond Coeffs", "Angle Coeffs", "Dihedral Coeffs", "Improper Coeffs",
              "BondBond Coeffs", "BondAngle Coeffs", "MiddleBondTorsion Coeffs",
              "EndBondTorsion Coeffs", "AngleTorsion Coeffs", "AngleAngleTorsion Coeffs",
-             "BondBond13 Coeffs", "AngleAngle Coeffs"}
+             "BondBond13 Coeffs", "AngleAngle Coeffs",
+             # fix mortar's bond history (`fix ... mortar data yes`, docs/fix_mortar.md)
+             "MortarHistory"}
 
 
 def style_columns(style: str) -> list[str]:
@@ -310,7 +313,10 @@ def read_data(path: str | Path, atom_style: str | None = None,
                   (box_rows["x"][1], box_rows["y"][1], box_rows["z"][1]), tilt,
                   (False, False, False))
     if use_mdanalysis:
-        ids, types, bonds, btypes = _mdanalysis_topology(path, cols, ids, types, bonds, btypes)
+        ours = sections.get("MortarHistory")
+        own_lines = set() if ours is None else {ours[0], *(n for n, _ in ours[2])}
+        ids, types, bonds, btypes = _mdanalysis_topology(path, cols, ids, types, bonds, btypes,
+                                                         own_lines)
     korder = np.lexsort((bonds[:, 1], bonds[:, 0])) if len(bonds) else np.empty(0, np.int64)
     return Topology(str(path), timestep, ids, types, pos, radius, mass, bonds[korder],
                     btypes[korder], box)
@@ -331,9 +337,17 @@ def import_mdanalysis():
 
 
 def _mdanalysis_topology(path: Path, cols: list[str], ids: np.ndarray, types: np.ndarray,
-                         bonds: np.ndarray, btypes: np.ndarray):
+                         bonds: np.ndarray, btypes: np.ndarray, own_lines: set[int]):
     """Atoms and bonds as MDAnalysis's DATAParser reads them; checked against
-    the line-by-line reading (they must agree)."""
+    the line-by-line reading (they must agree). `own_lines` (1-based) are
+    those of sections MDAnalysis does not know (fix mortar's MortarHistory):
+    it reads a copy without them."""
+    if own_lines:
+        with tempfile.TemporaryDirectory() as tmp:
+            copy = Path(tmp) / path.name
+            with open(path) as src, open(copy, "w") as dst:
+                dst.writelines(line for n, line in enumerate(src, 1) if n not in own_lines)
+            return _mdanalysis_topology(copy, cols, ids, types, bonds, btypes, set())
     mda = import_mdanalysis()
     mda_style = " ".join({"molecule": "resid", "q": "charge"}.get(c, c) for c in cols)
     if "z" not in cols:
