@@ -29,9 +29,9 @@ using namespace FixConst;
 static constexpr int BREAK_COLUMNS = mortar::kBreakColumns;
 
 FixMortar::FixMortar(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), history(nullptr), dtcheck(DtCheck::warn), log_file(nullptr),
-    breaks_every(0), bonds_every(0), check_every(100), local_rows(nullptr), max_local_rows(0),
-    coordination(nullptr), max_coordination(0), vector_step(-1)
+    Fix(lmp, narg, arg), history(nullptr), dtcheck(DtCheck::warn), breaks_every(0),
+    bonds_every(0), check_every(100), coordination(nullptr), max_coordination(0),
+    vector_step(-1)
 {
   if (igroup != 0)
     error->all(FLERR, "fix {} mortar: the group must be 'all' (the fix keeps the history of "
@@ -47,6 +47,7 @@ FixMortar::FixMortar(LAMMPS *lmp, int narg, char **arg) :
                       "sphere bond'", id);
 
   bool append = false;
+  std::string log_path;
   wd_section = 0;    // `data yes`: the MortarHistory section in data files
   for (int iarg = 3; iarg < narg; iarg += 2) {
     if (iarg + 1 >= narg)
@@ -98,12 +99,12 @@ FixMortar::FixMortar(LAMMPS *lmp, int narg, char **arg) :
   }
   std::fill(vector_cache, vector_cache + 6, 0.0);
 
-  if (!log_path.empty() && comm->me == 0) {
-    log_file = fopen(log_path.c_str(), append ? "a" : "w");
-    if (!log_file)
+  breaks.keep_rows(breaks_every > 0);
+  if (!log_path.empty()) {
+    const std::string problem = breaks.log_to(log_path, append, comm->me == 0);
+    if (!problem.empty())
       error->one(FLERR, "fix {} mortar: cannot open breakage log '{}': {}", id, log_path,
-                 utils::getsyserror());
-    if (!append) fputs(mortar::kBreakLogHeader, log_file);
+                 problem);
   }
 }
 
@@ -113,9 +114,7 @@ FixMortar::~FixMortar()
     const int ibonds = modify->find_fix(std::string(id) + "_bonds");
     if (ibonds >= 0) modify->delete_fix(ibonds);
   }
-  memory->destroy(local_rows);
   memory->destroy(coordination);
-  if (log_file) fclose(log_file);
 }
 
 int FixMortar::setmask()
@@ -178,18 +177,13 @@ void FixMortar::end_of_step()
 
 void FixMortar::check_finite()
 {
-  const int nlocal = atom->nlocal;
-  double **arrays[5] = {atom->x, atom->v, atom->f, atom->omega, atom->torque};
-  const char *names[5] = {"position", "velocity", "force", "angular velocity", "torque"};
-  for (int i = 0; i < nlocal; i++)
-    for (int a = 0; a < 5; a++) {
-      const double *q = arrays[a][i];
-      if (std::isfinite(q[0] + q[1] + q[2])) continue;
-      error->one(FLERR,
-                 "fix {} mortar: atom {} has a non-finite {} ({}, {}, {}) at step {}; the time "
-                 "step may be too large (critical {:.6g}) or a force diverged",
-                 id, atom->tag[i], names[a], q[0], q[1], q[2], update->ntimestep, vector_cache[4]);
-    }
+  double **const states[mortar::kCheckedStates] = {atom->x, atom->v, atom->f, atom->omega,
+                                                   atom->torque};
+  int which = 0;
+  const int i = mortar::first_nonfinite_atom(atom->nlocal, states, which);
+  if (i >= 0)
+    error->one(FLERR, mortar::nonfinite_atom_message(id, atom->tag[i], which, states[which][i],
+                                                     update->ntimestep, vector_cache[4]));
 }
 
 void FixMortar::post_run()
@@ -206,8 +200,8 @@ void FixMortar::record_break(int i, int j, int type, int mode, double fn, double
   double **x = atom->x;
   double mid[3] = {0.5 * (x[i][0] + x[j][0]), 0.5 * (x[i][1] + x[j][1]), 0.5 * (x[i][2] + x[j][2])};
   domain->remap(mid);
-  pending.push_back({update->ntimestep, atom->tag[i], atom->tag[j], mid[0], mid[1], mode, fn, fs,
-                     type});
+  breaks.record({update->ntimestep, atom->tag[i], atom->tag[j], mid[0], mid[1], mode, fn, fs,
+                 type});
 }
 
 /* Counts, log and local array of the breaks of this step (collective). */
@@ -215,32 +209,16 @@ void FixMortar::record_break(int i, int j, int type, int mode, double fn, double
 void FixMortar::process_breaks()
 {
   long long all[2];
-  mortar::count_modes(pending, world, all);
-  if (all[0] + all[1] == 0) return;
-
+  breaks.process(world, all);
   atom->nbonds -= all[0] + all[1];
   history->broken_tension += all[0];
   history->broken_shear += all[1];
-  if (!log_path.empty()) mortar::write_break_log(log_file, pending, world);
-  if (breaks_every > 0) window.insert(window.end(), pending.begin(), pending.end());
-  pending.clear();
 }
 
 void FixMortar::refresh_local_array()
 {
-  const int n = static_cast<int>(window.size());
-  if (n > max_local_rows) {
-    max_local_rows = n;
-    memory->destroy(local_rows);
-    memory->create(local_rows, max_local_rows, BREAK_COLUMNS, "mortar:local_rows");
-  }
-  for (int r = 0; r < n; r++) mortar::to_row(window[r], local_rows[r]);
-  array_local = local_rows;
-  size_local_rows = n;
-  window.clear();
+  array_local = breaks.refresh_rows(size_local_rows);
 }
-
-/* ---------------------------------------------------------------------- */
 
 /* The global vector, as of now (collective). Bonds of a type != 0 are
    intact (a bond turned off by delete_bonds is intact, and LAMMPS counts
@@ -491,6 +469,6 @@ void FixMortar::unpack_reverse_comm(int n, int *list, double *buf)
 
 double FixMortar::memory_usage()
 {
-  return static_cast<double>(max_local_rows) * BREAK_COLUMNS * sizeof(double) +
+  return breaks.memory_usage() +
          static_cast<double>(max_coordination) * sizeof(double);
 }

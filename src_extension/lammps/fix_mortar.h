@@ -62,17 +62,9 @@ class FixMortar : public Fix {
  private:
   FixMortarHistory *history;
   DtCheck dtcheck;
-  std::string log_path;
-  FILE *log_file;
   int breaks_every, bonds_every;
   int check_every;    // steps between checks for non-finite atom state (0 = off)
-
-  using BreakRecord = mortar::BreakRecord;
-  std::vector<BreakRecord> pending;    // this rank's breaks not yet processed
-  std::vector<BreakRecord> window;     // breaks since the last local-array refresh
-
-  double **local_rows;
-  int max_local_rows;
+  mortar::BreakBook breaks;
 
   double *coordination;    // intact bonds per atom, for dt_crit
   int max_coordination;

@@ -37,8 +37,15 @@ target_include_directories(mortar_liggghts SYSTEM PUBLIC ${LIGGGHTS_INCLUDE_DIR}
 target_compile_definitions(mortar_liggghts PUBLIC LAMMPS_SMALLBIG)
 target_link_libraries(mortar_liggghts PUBLIC mortar_law mortar_shared ${LIGGGHTS_LIBRARY} MPI::MPI_CXX)
 set_target_properties(mortar_liggghts PROPERTIES POSITION_INDEPENDENT_CODE ON)
-# -fno-math-errno as for the LAMMPS adapter: results unchanged (no fast-math).
-target_compile_options(mortar_liggghts PRIVATE -Wall -Wextra -Wno-unused-parameter -fno-math-errno)
+# The flags of the LAMMPS adapter (see the top-level CMakeLists.txt): the
+# shared force loop vectorises and rounds as there (no fast-math).
+target_compile_options(mortar_liggghts PRIVATE -Wall -Wextra -Wno-unused-parameter -fno-math-errno
+                       -fno-trapping-math -fopenmp-simd -ffp-contract=off)
+if(MORTAR_ARCH)
+  target_compile_options(mortar_liggghts PRIVATE -march=${MORTAR_ARCH})
+elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_definitions(mortar_liggghts PRIVATE MORTAR_TARGET_CLONES)
+endif()
 
 add_executable(liggghts-mortar main.cpp)
 target_link_libraries(liggghts-mortar PRIVATE mortar_liggghts)

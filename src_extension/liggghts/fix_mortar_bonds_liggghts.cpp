@@ -64,7 +64,8 @@ void FixMortarBonds::fill_rows()
     snprintf(msg, sizeof(msg), "fix %s: its fix mortar '%s' is gone", id, parent.c_str());
     error->all(FLERR, msg);
   }
-  const FixMortar *fix = static_cast<FixMortar *>(modify->fix[ifix]);
+  FixMortar *fix = static_cast<FixMortar *>(modify->fix[ifix]);
+  fix->sync();
   const int nlocal = atom->nlocal;
   int count = 0;
   for (int i = 0; i < nlocal; i++) count += fix->bonds_of(i);
@@ -89,10 +90,15 @@ void FixMortarBonds::fill_rows()
       }
       j = domain->closest_image(i, j);
       const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1];
-      const double r = sqrt(dx * dx + dy * dy);
       const int type = static_cast<int>(b[FixMortar::TYPE]);
       const mortar::Springs k =
           fix->springs_of(type, atom->rmass[i], atom->rmass[j], b[FixMortar::R0]);
+      mortar::State state;
+      state.r0 = b[FixMortar::R0];
+      state.us = b[FixMortar::US];
+      const mortar::Result law = mortar::evaluate_static(
+          dx, dy, mortar::contact_fraction(atom->radius[i], atom->radius[j]), state, k,
+          mortar::Strength());
       double mid[3] = {x[i][0] + 0.5 * dx, x[i][1] + 0.5 * dy, x[i][2]};
       domain->remap(mid);
       double *row = rows[n++];
@@ -100,8 +106,8 @@ void FixMortarBonds::fill_rows()
       row[1] = tag[j];
       row[2] = mid[0];
       row[3] = mid[1];
-      row[4] = k.kn * (r - b[FixMortar::R0]);
-      row[5] = -k.ks * b[FixMortar::US];
+      row[4] = law.fn_elastic;
+      row[5] = law.fs_elastic;
       row[6] = type;
     }
   array_local = rows;

@@ -1,6 +1,7 @@
 /* fix mortar for LIGGGHTS: see fix_mortar_liggghts.h and docs/liggghts.md. */
 
 #include "fix_mortar_liggghts.h"
+#include "mortar_force_loop.h"
 #include "mortar_timestep.h"
 
 #include "atom.h"
@@ -47,8 +48,8 @@ static std::string format(const char *fmt, ...)
 FixMortar::FixMortar(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), nbondtypes(1), nbond_(NULL), bonds_(NULL), maxbond(1), nmax_(0),
     reach_(0.0), fbuf(NULL), maxfbuf(0), coordination(NULL), maxcoord(0), commflag(COMM_FORCE),
-    energy_(0.0), energy_step(-1), dtcheck(DtCheck::warn), log_file(NULL), breaks_every(0),
-    bonds_every(0), check_every(100), broken_tension(0), broken_shear(0), local_rows(NULL), max_local_rows(0),
+    energy_(0.0), energy_step(-1), dtcheck(DtCheck::warn), breaks_every(0),
+    bonds_every(0), check_every(100), broken_tension(0), broken_shear(0),
     dtcrit_step(-1), dtcrit_value(0.0)
 {
   if (igroup != 0)
@@ -69,6 +70,7 @@ FixMortar::FixMortar(LAMMPS *lmp, int narg, char **arg) :
                     "'atom_modify map array' before the box is created", id));
 
   bool append = false;
+  std::string log_path;
   for (int iarg = 3; iarg < narg; iarg += 2) {
     if (iarg + 1 >= narg)
       fail_all(format("fix %s mortar: keyword '%s' needs a value", id, arg[iarg]));
@@ -139,12 +141,12 @@ FixMortar::FixMortar(LAMMPS *lmp, int narg, char **arg) :
   for (int i = 0; i < atom->nmax; i++) set_arrays(i);
   comm->maxexchange_fix = std::max(comm->maxexchange_fix, 1 + maxbond * NSLOT);
 
-  if (!log_path.empty() && comm->me == 0) {
-    log_file = fopen(log_path.c_str(), append ? "a" : "w");
-    if (!log_file)
+  breaks.keep_rows(breaks_every > 0);
+  if (!log_path.empty()) {
+    const std::string problem = breaks.log_to(log_path, append, comm->me == 0);
+    if (!problem.empty())
       fail_one(format("fix %s mortar: cannot open breakage log '%s': %s", id, log_path.c_str(),
-                      strerror(errno)));
-    if (!append) fputs(mortar::kBreakLogHeader, log_file);
+                      problem.c_str()));
   }
 }
 
@@ -156,8 +158,7 @@ FixMortar::~FixMortar()
   memory->destroy(bonds_);
   memory->destroy(fbuf);
   memory->destroy(coordination);
-  memory->destroy(local_rows);
-  if (log_file) fclose(log_file);
+
 }
 
 int FixMortar::setmask()
@@ -338,11 +339,13 @@ double FixMortar::extend_cut_ghost()
 
 void FixMortar::setup(int vflag)
 {
+  write_back();
   if (!requests.empty()) {
     create_bonds();
     requests.clear();
   }
   refresh_springs();
+  store.valid = false;    // new bonds, new constants
   compute_bonds(true, vflag);
   process_breaks();
   if (breaks_every > 0 && update->ntimestep % breaks_every == 0) refresh_local_array();
@@ -382,6 +385,7 @@ void FixMortar::end_of_step()
 
 void FixMortar::post_run()
 {
+  write_back();
   process_breaks();
 }
 
@@ -543,9 +547,14 @@ void FixMortar::compute_bonds(bool setup_call, int vflag)
   if (atom->nmax > maxfbuf) {
     maxfbuf = atom->nmax;
     memory->destroy(fbuf);
-    memory->create(fbuf, maxfbuf, 3, "mortar:fbuf");
+    // rows 0..maxfbuf-1: forces, rows maxfbuf..: torques (the force loop
+    // writes them through separate pointers)
+    memory->create(fbuf, 2 * maxfbuf, 3, "mortar:fbuf");
   }
-  if (nall > 0) memset(&fbuf[0][0], 0, sizeof(double) * 3 * nall);
+  if (nall > 0) {
+    memset(&fbuf[0][0], 0, sizeof(double) * 3 * nall);
+    memset(&fbuf[maxfbuf][0], 0, sizeof(double) * 3 * nall);
+  }
 
   // setup recomputes forces at a step already taken: no new displacement
   const double dt = (setup_call || update->setupflag) ? 0.0 : update->dt;
@@ -564,23 +573,27 @@ void FixMortar::compute_bonds(bool setup_call, int vflag)
   for (int i = 0; i < nlocal; i++) {
     f[i][0] += fbuf[i][0];
     f[i][1] += fbuf[i][1];
-    torque[i][2] += fbuf[i][2];
+    torque[i][2] += fbuf[maxfbuf + i][2];
   }
   energy_step = update->ntimestep;
 }
 
-template <bool DAMPED> void FixMortar::eval_bonds(double dt, int vflag)
+/* The bond-ordered store: the bonds of the slots as rows (owner, partner
+   image, type) with their history and constants in contiguous arrays, the
+   layout of LAMMPS's bond list, so that both engines run the same chunked
+   force loop (mortar_force_loop.h). Built after each neighbour build (the
+   partners' ghost indices change only there), written back to the slots
+   before atoms move between ranks or in memory, and at the end of a run. */
+
+void FixMortar::build_store()
 {
-  double **x = atom->x, **v = atom->v, **omega = atom->omega;
+  write_back();
   double *radius = atom->radius;
   int *tag = atom->tag;
-  const int nlocal = atom->nlocal;
-  const bool tally = vflag && vflag_global;
-
-  for (int i = 0; i < nlocal; i++) {
-    int m = 0;
-    while (m < nbond_[i]) {
-      double *b = bonds_[i] + m * NSLOT;
+  store.clear();
+  for (int i = 0; i < atom->nlocal; i++)
+    for (int m = 0; m < nbond_[i]; m++) {
+      const double *b = bonds_[i] + m * NSLOT;
       const int partner = static_cast<int>(b[PARTNER]);
       const int type = static_cast<int>(b[TYPE]);
       int j = atom->map(partner);
@@ -591,65 +604,114 @@ template <bool DAMPED> void FixMortar::eval_bonds(double dt, int vflag)
                         "'communicate single cutoff'", id, partner, tag[i],
                         static_cast<long long>(update->ntimestep), reach_));
       j = domain->closest_image(i, j);
+      const mortar::Strength &st = coeff[type].strength;
+      store.add(i, j, type, m, b[R0], b[US], mortar::contact_fraction(radius[i], radius[j]),
+                b[KN], b[KS], b[CN], b[CS], st);
+    }
+  store.ncalls = neighbor->ncalls;
+  store.valid = true;
+  store.advanced = false;
+}
 
-      mortar::Kinematics q;
-      q.dx = x[j][0] - x[i][0];
-      q.dy = x[j][1] - x[i][1];
-      q.dvx = v[j][0] - v[i][0];
-      q.dvy = v[j][1] - v[i][1];
-      q.wi = omega[i][2];
-      q.wj = omega[j][2];
-      mortar::State s;
-      s.r0 = b[R0];
-      s.us = b[US];
-      mortar::Springs k;
-      k.kn = b[KN];
-      k.ks = b[KS];
-      k.cn = b[CN];
-      k.cs = b[CS];
-      const mortar::Result r = mortar::evaluate_at<DAMPED>(
-          q, mortar::contact_fraction(radius[i], radius[j]), s, k, coeff[type].strength, dt);
+void FixMortar::write_back()
+{
+  if (!store.valid || !store.advanced) return;
+  const int n = store.size();
+  for (int k = 0; k < n; k++) {
+    if (store.slot[k] < 0) continue;
+    bonds_[store.rows[3 * k]][store.slot[k] * NSLOT + US] = store.us[k];
+  }
+  store.advanced = false;
+}
 
-      if (r.failure != mortar::Failure::none) {
+/* Broken bonds (type 0 in their slot) leave the slots. */
+
+void FixMortar::remove_broken()
+{
+  write_back();
+  for (int i = 0; i < atom->nlocal; i++) {
+    int kept = 0;
+    for (int m = 0; m < nbond_[i]; m++) {
+      const double *b = bonds_[i] + m * NSLOT;
+      if (b[TYPE] == 0.0) continue;
+      if (kept != m) memcpy(bonds_[i] + kept * NSLOT, b, sizeof(double) * NSLOT);
+      kept++;
+    }
+    nbond_[i] = kept;
+  }
+  store.valid = false;
+}
+
+template <bool DAMPED> void FixMortar::eval_bonds(double dt, int vflag)
+{
+  if (!store.valid || store.ncalls != neighbor->ncalls) build_store();
+  double **x = atom->x;
+  int *tag = atom->tag;
+  const bool tally = vflag && vflag_global;
+  const int nbond = store.size();
+  static const double no_types[1] = {0.0};
+  static const mortar::Strength no_strength[1] = {mortar::Strength()};
+
+  mortar::LawInput in = mortar::LawInput();
+  in.x = nbond ? atom->x[0] : nullptr;
+  in.v = nbond ? atom->v[0] : nullptr;
+  in.omega = nbond ? atom->omega[0] : nullptr;
+  in.kn_type = in.ks_type = no_types;    // every bond reads its own constants
+  in.strength_type = no_strength;
+  in.dt = dt;
+  mortar::LawChunk out;
+  bool broke = false;
+  for (int start = 0; start < nbond; start += mortar::kChunkSize) {
+    const int count = std::min(mortar::kChunkSize, nbond - start);
+    int *rows = &store.rows[3 * start];
+    in.rows = rows;
+    in.us = &store.us[start];
+    in.r0 = &store.r0[start];
+    in.fraction = &store.fraction[start];
+    in.kn_bond = &store.kn[start];
+    in.ks_bond = &store.ks[start];
+    in.cn_bond = &store.cn[start];
+    in.cs_bond = &store.cs[start];
+    in.tension_bond = &store.tension[start];
+    in.cohesion_bond = &store.cohesion[start];
+    in.friction_bond = &store.friction[start];
+    const int flags = mortar::law_pass<DAMPED, true, true, false>(in, count, 0, out);
+    if (flags & mortar::LawChunk::nonfinite)
+      for (int c = 0; c < count; c++)
+        if (rows[3 * c + 2] > 0 && !std::isfinite(out.fx[c] + out.fy[c] + store.us[start + c]))
+          report_nonfinite(rows[3 * c], rows[3 * c + 1], store.r0[start + c], store.us[start + c]);
+    if (flags & mortar::LawChunk::broken)
+      for (int c = 0; c < count; c++) {
+        if (!out.failure[c]) continue;
+        const int i = rows[3 * c], j = rows[3 * c + 1];
         double mid[3] = {0.5 * (x[i][0] + x[j][0]), 0.5 * (x[i][1] + x[j][1]),
                          0.5 * (x[i][2] + x[j][2])};
         domain->remap(mid);
-        BreakRecord rec;
-        rec.step = update->ntimestep;
-        rec.id1 = tag[i];
-        rec.id2 = tag[j];
-        rec.x = mid[0];
-        rec.y = mid[1];
-        rec.mode = static_cast<int>(r.failure);
-        rec.fn = r.fn_elastic;
-        rec.fs = r.fs_elastic;
-        rec.type = type;
-        pending.push_back(rec);
-        // a broken bond is gone: the last slot moves into this one
-        const int last = nbond_[i] - 1;
-        if (m != last) memcpy(b, bonds_[i] + last * NSLOT, sizeof(double) * NSLOT);
-        nbond_[i] = last;
-        continue;
+        breaks.record({update->ntimestep, tag[i], tag[j], mid[0], mid[1], out.failure[c],
+                       out.fn_el[c], out.fs_el[c], rows[3 * c + 2]});
+        bonds_[i][store.slot[start + c] * NSLOT + TYPE] = 0.0;
+        rows[3 * c + 2] = 0;
+        store.slot[start + c] = -1;
+        broke = true;
       }
-      b[US] = s.us;
-      if (!std::isfinite(r.fn + r.fs)) report_nonfinite(i, j, s.r0, s.us);
-
-      fbuf[i][0] += r.fx;
-      fbuf[i][1] += r.fy;
-      fbuf[i][2] += r.ti;
-      fbuf[j][0] -= r.fx;
-      fbuf[j][1] -= r.fy;
-      fbuf[j][2] += r.tj;
-      energy_ += r.energy;
+    // forces and torques of local and ghost atoms, summed back to the
+    // owners by the reverse communication
+    mortar::add_forces(rows, count, out, fbuf[0], fbuf[maxfbuf]);
+    for (int c = 0; c < count; c++) {
+      if (rows[3 * c + 2] <= 0) continue;
+      energy_ += out.energy[c];
       if (tally) {
         // del = x_i - x_j, as LAMMPS's bond style tallies it
-        virial[0] += -q.dx * r.fx;
-        virial[1] += -q.dy * r.fy;
-        virial[3] += -q.dx * r.fy;
+        const int i = rows[3 * c], j = rows[3 * c + 1];
+        const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1];
+        virial[0] += -dx * out.fx[c];
+        virial[1] += -dy * out.fy[c];
+        virial[3] += -dx * out.fy[c];
       }
-      m++;
     }
   }
+  store.advanced = true;
+  if (broke) remove_broken();
 }
 
 /* A NaN or infinite bond force would spread silently through the system:
@@ -672,18 +734,13 @@ void FixMortar::report_nonfinite(int i, int j, double r0, double us)
 
 void FixMortar::check_finite()
 {
-  const int nlocal = atom->nlocal;
-  double **arrays[5] = {atom->x, atom->v, atom->f, atom->omega, atom->torque};
-  const char *names[5] = {"position", "velocity", "force", "angular velocity", "torque"};
-  for (int i = 0; i < nlocal; i++)
-    for (int a = 0; a < 5; a++) {
-      const double *q = arrays[a][i];
-      if (std::isfinite(q[0] + q[1] + q[2])) continue;
-      fail_one(format("fix %s mortar: atom %d has a non-finite %s (%g, %g, %g) at step %lld; the "
-                      "time step may be too large (critical %.6g) or a force diverged",
-                      id, atom->tag[i], names[a], q[0], q[1], q[2],
-                      (long long) update->ntimestep, dtcrit_value));
-    }
+  double **const states[mortar::kCheckedStates] = {atom->x, atom->v, atom->f, atom->omega,
+                                                   atom->torque};
+  int which = 0;
+  const int i = mortar::first_nonfinite_atom(atom->nlocal, states, which);
+  if (i >= 0)
+    fail_one(mortar::nonfinite_atom_message(id, atom->tag[i], which, states[which][i],
+                                            update->ntimestep, dtcrit_value));
 }
 
 /* ---- breaks ------------------------------------------------------------ */
@@ -691,27 +748,14 @@ void FixMortar::check_finite()
 void FixMortar::process_breaks()
 {
   long long all[2];
-  mortar::count_modes(pending, world, all);
-  if (all[0] + all[1] == 0) return;
+  breaks.process(world, all);
   broken_tension += all[0];
   broken_shear += all[1];
-  if (!log_path.empty()) mortar::write_break_log(log_file, pending, world);
-  if (breaks_every > 0) window.insert(window.end(), pending.begin(), pending.end());
-  pending.clear();
 }
 
 void FixMortar::refresh_local_array()
 {
-  const int n = static_cast<int>(window.size());
-  if (n > max_local_rows) {
-    max_local_rows = n;
-    memory->destroy(local_rows);
-    memory->create(local_rows, max_local_rows, BREAK_COLUMNS, "mortar:local_rows");
-  }
-  for (int r = 0; r < n; r++) mortar::to_row(window[r], local_rows[r]);
-  array_local = local_rows;
-  size_local_rows = n;
-  window.clear();
+  array_local = breaks.refresh_rows(size_local_rows);
 }
 
 /* ---- counts and critical time step ------------------------------------ */
@@ -836,6 +880,8 @@ void FixMortar::grow_arrays(int nmax)
 
 void FixMortar::copy_arrays(int i, int j, int)
 {
+  write_back();    // the store addresses atoms by index
+  store.valid = false;
   nbond_[j] = nbond_[i];
   memcpy(bonds_[j], bonds_[i], sizeof(double) * nbond_[i] * NSLOT);
 }
@@ -847,6 +893,8 @@ void FixMortar::set_arrays(int i)
 
 int FixMortar::pack_exchange(int i, double *buf)
 {
+  write_back();
+  store.valid = false;
   buf[0] = nbond_[i];
   memcpy(buf + 1, bonds_[i], sizeof(double) * nbond_[i] * NSLOT);
   return 1 + nbond_[i] * NSLOT;
@@ -865,6 +913,7 @@ int FixMortar::unpack_exchange(int nlocal, double *buf)
 
 int FixMortar::pack_restart(int i, double *buf)
 {
+  write_back();
   const int n = 2 + nbond_[i] * NSLOT;
   buf[0] = n;    // other fixes skip this record by its length
   buf[1] = nbond_[i];
@@ -959,7 +1008,7 @@ int FixMortar::pack_reverse_comm(int n, int first, double *buf)
   for (int k = first; k < first + n; k++) {
     buf[m++] = fbuf[k][0];
     buf[m++] = fbuf[k][1];
-    buf[m++] = fbuf[k][2];
+    buf[m++] = fbuf[maxfbuf + k][2];
   }
   return 3;
 }
@@ -975,16 +1024,16 @@ void FixMortar::unpack_reverse_comm(int n, int *list, double *buf)
     const int j = list[k];
     fbuf[j][0] += buf[m++];
     fbuf[j][1] += buf[m++];
-    fbuf[j][2] += buf[m++];
+    fbuf[maxfbuf + j][2] += buf[m++];
   }
 }
 
 double FixMortar::memory_usage()
 {
   return static_cast<double>(nmax_) * (maxbond * NSLOT * sizeof(double) + sizeof(int)) +
-         static_cast<double>(maxfbuf) * 3 * sizeof(double) +
+         static_cast<double>(maxfbuf) * 6 * sizeof(double) +
          static_cast<double>(maxcoord) * sizeof(double) +
-         static_cast<double>(max_local_rows) * BREAK_COLUMNS * sizeof(double);
+         breaks.memory_usage();
 }
 
 }    // namespace mortar_liggghts

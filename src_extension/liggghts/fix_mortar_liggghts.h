@@ -79,7 +79,9 @@ class FixMortar : public LAMMPS_NS::Fix {
   void unpack_reverse_comm(int, int *, double *);
   double memory_usage();
 
-  // For the ID_bonds local array and the tests.
+  // For the ID_bonds local array and the tests (the slots are up to date
+  // after sync()).
+  void sync() { write_back(); }
   int bonds_of(int i) const { return nbond_[i]; }
   const double *slot(int i, int m) const { return bonds_[i] + m * NSLOT; }
   mortar::Springs springs_of(int type, double mi, double mj, double r0) const;
@@ -114,17 +116,11 @@ class FixMortar : public LAMMPS_NS::Fix {
   bigint energy_step;
 
   DtCheck dtcheck;
-  std::string log_path;
-  FILE *log_file;
   int breaks_every, bonds_every;
   int check_every;             // steps between checks for non-finite atom state (0 = off)
 
-  using BreakRecord = mortar::BreakRecord;
-  std::vector<BreakRecord> pending;
-  std::vector<BreakRecord> window;
+  mortar::BreakBook breaks;
   bigint broken_tension, broken_shear;
-  double **local_rows;
-  int max_local_rows;
 
   bigint dtcrit_step;
   double dtcrit_value;
@@ -135,6 +131,43 @@ class FixMortar : public LAMMPS_NS::Fix {
   void create_bonds();
   void refresh_springs();
   void grow_slots(int newmax);
+  // The bonds in the layout of LAMMPS's bond list (see build_store).
+  struct Store {
+    std::vector<int> rows;    // owner, partner (closest image), type; 3 per bond
+    std::vector<int> slot;    // the owner's slot, -1 once broken
+    std::vector<double> r0, us, fraction, kn, ks, cn, cs, tension, cohesion, friction;
+    bigint ncalls = -1;
+    bool valid = false, advanced = false;
+    int size() const { return static_cast<int>(slot.size()); }
+    void clear()
+    {
+      rows.clear();
+      slot.clear();
+      for (std::vector<double> *v : {&r0, &us, &fraction, &kn, &ks, &cn, &cs, &tension,
+                                     &cohesion, &friction})
+        v->clear();
+    }
+    void add(int i, int j, int type, int m, double r0_, double us_, double fraction_,
+             double kn_, double ks_, double cn_, double cs_, const mortar::Strength &s)
+    {
+      rows.insert(rows.end(), {i, j, type});
+      slot.push_back(m);
+      r0.push_back(r0_);
+      us.push_back(us_);
+      fraction.push_back(fraction_);
+      kn.push_back(kn_);
+      ks.push_back(ks_);
+      cn.push_back(cn_);
+      cs.push_back(cs_);
+      tension.push_back(s.tension);
+      cohesion.push_back(s.cohesion);
+      friction.push_back(s.friction);
+    }
+  };
+  Store store;
+  void build_store();
+  void write_back();
+  void remove_broken();
   void compute_bonds(bool setup_call, int vflag);
   template <bool DAMPED> void eval_bonds(double dt, int vflag);
   void process_breaks();

@@ -8,7 +8,11 @@
 #include <mpi.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <string>
 #include <vector>
 
 namespace mortar {
@@ -105,6 +109,103 @@ inline void write_break_log(FILE *fp, const std::vector<BreakRecord> &records, M
   if (!fp) return;
   for (size_t r = 0; r < rows.size(); r += kBreakColumns) write_break_line(fp, &rows[r]);
   std::fflush(fp);
+}
+
+// The breaks of one fix mortar between the step they happen and the moment
+// somebody looks (output steps, local-array refreshes, the end of a run):
+// each rank keeps its own records until then, so that no step needs a
+// global reduction. `process` (collective) counts them, appends them to the
+// breakage log and, if the fix has a local array of breaks, keeps them for
+// it until `refresh_rows`.
+class BreakBook {
+ public:
+  BreakBook() = default;
+  BreakBook(const BreakBook &) = delete;
+  BreakBook &operator=(const BreakBook &) = delete;
+  ~BreakBook()
+  {
+    if (log_) std::fclose(log_);
+  }
+
+  // Log the breaks to `path`, written by the rank with `writer` set (call
+  // on every rank). An empty string on success, otherwise the system's
+  // reason why the file cannot be opened.
+  std::string log_to(const std::string &path, bool append, bool writer)
+  {
+    logging_ = true;
+    if (!writer) return std::string();
+    log_ = std::fopen(path.c_str(), append ? "a" : "w");
+    if (!log_) return std::strerror(errno);
+    if (!append) std::fputs(kBreakLogHeader, log_);
+    return std::string();
+  }
+  void keep_rows(bool keep) { keep_rows_ = keep; }
+
+  void record(const BreakRecord &b) { pending_.push_back(b); }
+
+  // New breaks of all ranks since the last call: all[0] tension, all[1]
+  // shear (collective).
+  void process(MPI_Comm world, long long all[2])
+  {
+    count_modes(pending_, world, all);
+    if (all[0] + all[1] == 0) return;
+    if (logging_) write_break_log(log_, pending_, world);
+    if (keep_rows_) window_.insert(window_.end(), pending_.begin(), pending_.end());
+    pending_.clear();
+  }
+
+  // The breaks kept since the last refresh, as rows of kBreakColumns
+  // values (this rank's), for the engine's local array.
+  double **refresh_rows(int &nrows)
+  {
+    nrows = static_cast<int>(window_.size());
+    values_.assign(std::max<size_t>(1, window_.size()) * kBreakColumns, 0.0);
+    rows_.assign(std::max<size_t>(1, window_.size()), nullptr);
+    for (size_t r = 0; r < rows_.size(); r++) rows_[r] = &values_[r * kBreakColumns];
+    for (int r = 0; r < nrows; r++) to_row(window_[r], rows_[r]);
+    window_.clear();
+    return rows_.data();
+  }
+
+  double memory_usage() const { return static_cast<double>(values_.capacity()) * sizeof(double); }
+
+ private:
+  FILE *log_ = nullptr;
+  bool logging_ = false, keep_rows_ = false;
+  std::vector<BreakRecord> pending_, window_;
+  std::vector<double> values_;
+  std::vector<double *> rows_;
+};
+
+// Which atom state fix mortar's `check` looks at, in this order.
+constexpr int kCheckedStates = 5;
+constexpr const char *kCheckedStateNames[kCheckedStates] = {"position", "velocity", "force",
+                                                            "angular velocity", "torque"};
+
+// The first of n atoms one of whose states (`states[a][i]`, 3 values) is
+// not finite, with `which` the state, or -1.
+inline int first_nonfinite_atom(int n, double **const states[kCheckedStates], int &which)
+{
+  for (int i = 0; i < n; i++)
+    for (int a = 0; a < kCheckedStates; a++) {
+      const double *q = states[a][i];
+      if (std::isfinite(q[0] + q[1] + q[2])) continue;
+      which = a;
+      return i;
+    }
+  return -1;
+}
+
+inline std::string nonfinite_atom_message(const std::string &fix_id, long long atom_id, int which,
+                                          const double *q, long long step, double dt_crit)
+{
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "fix %s mortar: atom %lld has a non-finite %s (%g, %g, %g) at step %lld; the "
+                "time step may be too large (critical %.6g) or a force diverged",
+                fix_id.c_str(), atom_id, kCheckedStateNames[which], q[0], q[1], q[2], step,
+                dt_crit);
+  return buf;
 }
 
 }    // namespace mortar
