@@ -268,29 +268,25 @@ double FixMortar::critical_timestep()
 
   const BondMortar *bond = static_cast<BondMortar *>(force->bond);
   double **x = atom->x;
-  double *radius = atom->radius, *rmass = atom->rmass;
-  // Sphere inertia 0.4 m R^2: smaller than a disc's, so the bound stays safe.
-  const double inertia = 0.4;
-  double omega2 = 0.0;
-  for (int i = 0; i < nlocal; i++)
-    for (int m = 0; m < atom->num_bond[i]; m++) {
-      const int type = atom->bond_type[i][m];
-      if (type <= 0) continue;
-      int j = atom->map(atom->bond_atom[i][m]);
-      if (j < 0) continue;
-      j = domain->closest_image(i, j);
-      const double *h = history->record(i, m);
-      double r0 = h[mortar::R0];
-      if (h[mortar::PARTNER] != static_cast<double>(atom->bond_atom[i][m])) {
-        const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1];
-        r0 = sqrt(dx * dx + dy * dy);
+  auto each_bond = [&](auto visit) {
+    for (int i = 0; i < nlocal; i++)
+      for (int m = 0; m < atom->num_bond[i]; m++) {
+        const int type = atom->bond_type[i][m];
+        if (type <= 0) continue;
+        int j = atom->map(atom->bond_atom[i][m]);
+        if (j < 0) continue;
+        j = domain->closest_image(i, j);
+        const double *h = history->record(i, m);
+        double r0 = h[mortar::R0];
+        if (h[mortar::PARTNER] != static_cast<double>(atom->bond_atom[i][m])) {
+          const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1];
+          r0 = sqrt(dx * dx + dy * dy);    // not seen yet: its length now
+        }
+        visit(i, j, r0, bond->springs_of(type, i, j, r0));
       }
-      if (!(r0 > 0.0)) continue;
-      const mortar::Springs k = bond->springs_of(type, i, j, r0);
-      omega2 = std::max(omega2, mortar::bond_omega_squared(k, rmass[i], rmass[j], radius[i],
-                                                           radius[j], coordination[i],
-                                                           coordination[j], r0, inertia));
-    }
+  };
+  const double omega2 =
+      mortar::max_bond_omega_squared(each_bond, atom->rmass, atom->radius, coordination);
   double all = 0.0;
   MPI_Allreduce(&omega2, &all, 1, MPI_DOUBLE, MPI_MAX, world);
   return mortar::critical_timestep_of(all);

@@ -791,22 +791,19 @@ double FixMortar::critical_timestep()
   comm->forward_comm_fix(this);
   commflag = COMM_FORCE;
 
-  double *radius = atom->radius, *rmass = atom->rmass;
-  const double inertia = 0.4;    // sphere value: smaller than a disc's, so the bound stays safe
-  double omega2 = 0.0;
-  for (int i = 0; i < nlocal; i++)
-    for (int m = 0; m < nbond_[i]; m++) {
-      const double *b = bonds_[i] + m * NSLOT;
-      int j = atom->map(static_cast<int>(b[PARTNER]));
-      if (j < 0) continue;
-      j = domain->closest_image(i, j);
-      const double r0 = b[R0];
-      if (!(r0 > 0.0)) continue;
-      const mortar::Springs k = springs_of(static_cast<int>(b[TYPE]), rmass[i], rmass[j], r0);
-      omega2 = std::max(omega2, mortar::bond_omega_squared(k, rmass[i], rmass[j], radius[i],
-                                                           radius[j], coordination[i],
-                                                           coordination[j], r0, inertia));
-    }
+  double *rmass = atom->rmass;
+  auto each_bond = [&](auto visit) {
+    for (int i = 0; i < nlocal; i++)
+      for (int m = 0; m < nbond_[i]; m++) {
+        const double *b = bonds_[i] + m * NSLOT;
+        int j = atom->map(static_cast<int>(b[PARTNER]));
+        if (j < 0) continue;
+        j = domain->closest_image(i, j);
+        visit(i, j, b[R0], springs_of(static_cast<int>(b[TYPE]), rmass[i], rmass[j], b[R0]));
+      }
+  };
+  const double omega2 =
+      mortar::max_bond_omega_squared(each_bond, atom->rmass, atom->radius, coordination);
   double all = 0.0;
   MPI_Allreduce(&omega2, &all, 1, MPI_DOUBLE, MPI_MAX, world);
   return mortar::critical_timestep_of(all);

@@ -5,6 +5,8 @@
 #ifndef MORTAR_TIMESTEP_H
 #define MORTAR_TIMESTEP_H
 
+#include "mortar_law.h"
+
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -17,6 +19,29 @@ namespace mortar {
 inline double critical_timestep_of(double max_omega2)
 {
   return max_omega2 > 0.0 ? 2.0 / std::sqrt(max_omega2) : std::numeric_limits<double>::infinity();
+}
+
+// The inertia factor of the bound: the sphere's 0.4 m R^2, smaller than a
+// disc's 0.5 m R^2, so that the bound holds whether or not the integrator
+// treats the particles as discs.
+constexpr double kBoundInertia = 0.4;
+
+// The largest bond frequency squared of this rank's bonds (the element-by-
+// element bound, docs/theory.md). `each_bond(visit)` calls visit(i, j, r0,
+// springs) for every intact bond, j the partner's closest image;
+// `coordination` holds the intact bonds of every local and ghost atom.
+template <typename EachBond>
+double max_bond_omega_squared(EachBond each_bond, const double *rmass, const double *radius,
+                              const double *coordination)
+{
+  double omega2 = 0.0;
+  each_bond([&](int i, int j, double r0, const Springs &k) {
+    if (!(r0 > 0.0)) return;
+    const double w2 = bond_omega_squared(k, rmass[i], rmass[j], radius[i], radius[j],
+                                         coordination[i], coordination[j], r0, kBoundInertia);
+    omega2 = w2 > omega2 ? w2 : omega2;
+  });
+  return omega2;
 }
 
 namespace detail {

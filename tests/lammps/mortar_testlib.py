@@ -14,6 +14,7 @@ Environment (set by tests/CMakeLists.txt, defaults for a manual run):
 """
 import math
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
