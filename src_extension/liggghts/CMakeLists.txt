@@ -31,6 +31,7 @@ message(STATUS "mortar: LIGGGHTS adapter against ${LIGGGHTS_LIBRARY} (headers ${
 add_library(mortar_liggghts STATIC
   fix_mortar_liggghts.cpp
   fix_mortar_bonds_liggghts.cpp
+  fix_mortar_history_liggghts.cpp
   mortar_liggghts_register.cpp)
 target_include_directories(mortar_liggghts PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(mortar_liggghts SYSTEM PUBLIC ${LIGGGHTS_INCLUDE_DIR})

@@ -1,6 +1,7 @@
 /* fix mortar for LIGGGHTS: see fix_mortar_liggghts.h and docs/liggghts.md. */
 
 #include "fix_mortar_liggghts.h"
+#include "fix_mortar_history_liggghts.h"
 #include "mortar_force_loop.h"
 #include "mortar_timestep.h"
 
@@ -46,10 +47,10 @@ static std::string format(const char *fmt, ...)
 /* ---------------------------------------------------------------------- */
 
 FixMortar::FixMortar(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), nbondtypes(1), nbond_(NULL), bonds_(NULL), maxbond(1), nmax_(0),
+    Fix(lmp, narg, arg), nbondtypes(1), h(NULL),
     reach_(0.0), fbuf(NULL), maxfbuf(0), coordination(NULL), maxcoord(0), commflag(COMM_FORCE),
     energy_(0.0), energy_step(-1), dtcheck(DtCheck::warn), breaks_every(0),
-    bonds_every(0), check_every(100), broken_tension(0), broken_shear(0),
+    bonds_every(0), check_every(100),
     dtcrit_step(-1), dtcrit_value(0.0)
 {
   if (igroup != 0)
@@ -116,8 +117,6 @@ FixMortar::FixMortar(LAMMPS *lmp, int narg, char **arg) :
   coeff.assign(nbondtypes + 1, Coeff());
 
   restart_global = 1;
-  restart_peratom = 1;
-  create_attribute = 1;
   scalar_flag = 1;
   extscalar = 1;
   vector_flag = 1;
@@ -135,11 +134,6 @@ FixMortar::FixMortar(LAMMPS *lmp, int narg, char **arg) :
     local_freq = breaks_every;
   }
 
-  grow_arrays(atom->nmax);
-  atom->add_callback(0);    // grow
-  atom->add_callback(1);    // restart
-  for (int i = 0; i < atom->nmax; i++) set_arrays(i);
-  comm->maxexchange_fix = std::max(comm->maxexchange_fix, 1 + maxbond * NSLOT);
 
   breaks.keep_rows(breaks_every > 0);
   if (!log_path.empty()) {
@@ -152,10 +146,6 @@ FixMortar::FixMortar(LAMMPS *lmp, int narg, char **arg) :
 
 FixMortar::~FixMortar()
 {
-  atom->delete_callback(id, 0);
-  atom->delete_callback(id, 1);
-  memory->destroy(nbond_);
-  memory->destroy(bonds_);
   memory->destroy(fbuf);
   memory->destroy(coordination);
 
@@ -168,6 +158,7 @@ int FixMortar::setmask()
 
 void FixMortar::post_create()
 {
+  h = FixMortarHistory::instance(lmp);
   if (bonds_every <= 0) return;
   const std::string fid = std::string(id) + "_bonds";
   if (modify->find_fix(fid.c_str()) >= 0) return;
@@ -300,6 +291,7 @@ void FixMortar::add_create_request(int narg, char **arg)
 
 void FixMortar::init()
 {
+  h = FixMortarHistory::instance(lmp);
   if (!comm->ghost_velocity)
     fail_all(format("fix %s mortar requires ghost velocities: use 'communicate single vel yes'",
                     id));
@@ -319,7 +311,7 @@ void FixMortar::init()
   // (existing or requested), the margin LAMMPS gives bonds too
   double lmax = 0.0;
   for (int i = 0; i < atom->nlocal; i++)
-    for (int m = 0; m < nbond_[i]; m++) lmax = std::max(lmax, bonds_[i][m * NSLOT + R0]);
+    for (int m = 0; m < h->bonds_of(i); m++) lmax = std::max(lmax, h->slot(i, m)[R0]);
   for (size_t r = 0; r < requests.size(); r++) lmax = std::max(lmax, requests[r].rmax);
   double all = 0.0;
   MPI_Allreduce(&lmax, &all, 1, MPI_DOUBLE, MPI_MAX, world);
@@ -339,13 +331,13 @@ double FixMortar::extend_cut_ghost()
 
 void FixMortar::setup(int vflag)
 {
-  write_back();
+  h->write_back();
   if (!requests.empty()) {
     create_bonds();
     requests.clear();
   }
   refresh_springs();
-  store.valid = false;    // new bonds, new constants
+  h->store.valid = false;    // new bonds, new constants
   compute_bonds(true, vflag);
   process_breaks();
   if (breaks_every > 0 && update->ntimestep % breaks_every == 0) refresh_local_array();
@@ -385,7 +377,7 @@ void FixMortar::end_of_step()
 
 void FixMortar::post_run()
 {
-  write_back();
+  h->write_back();
   process_breaks();
 }
 
@@ -446,8 +438,8 @@ void FixMortar::create_bonds()
                                ((mask[i] & req.group2bit) && (mask[j] & req.group1bit));
             if (!match) continue;
             bool dup = false;
-            for (int m = 0; m < nbond_[i] && !dup; m++)
-              if (static_cast<int>(bonds_[i][m * NSLOT + PARTNER]) == tag[j]) dup = true;
+            for (int m = 0; m < h->bonds_of(i) && !dup; m++)
+              if (static_cast<int>(h->slot(i, m)[PARTNER]) == tag[j]) dup = true;
             for (size_t k = 0; k < found[i].size() && !dup; k++)
               if (found[i][k] == tag[j]) dup = true;
             if (!dup) found[i].push_back(tag[j]);
@@ -457,12 +449,12 @@ void FixMortar::create_bonds()
     int need = 0;
     bigint mine = 0, total = 0;
     for (int i = 0; i < nlocal; i++) {
-      need = std::max(need, nbond_[i] + static_cast<int>(found[i].size()));
+      need = std::max(need, h->bonds_of(i) + static_cast<int>(found[i].size()));
       mine += static_cast<bigint>(found[i].size());
     }
     int need_all = 0;
     MPI_Allreduce(&need, &need_all, 1, MPI_INT, MPI_MAX, world);
-    if (need_all > maxbond) grow_slots(need_all);
+    h->grow_slots(need_all);
     x = atom->x;
 
     for (int i = 0; i < nlocal; i++) {
@@ -476,7 +468,7 @@ void FixMortar::create_bonds()
         if (!(r0 > 1e-12 * (radius[i] + radius[j])))
           fail_one(format("fix %s mortar: atoms %d and %d coincide (r0 = %g); a bond needs "
                           "distinct centres", id, tag[i], tag[j], r0));
-        double *b = bonds_[i] + nbond_[i] * NSLOT;
+        double *b = h->add_slot(i);
         b[PARTNER] = static_cast<double>(found[i][k]);
         b[TYPE] = static_cast<double>(req.type);
         b[R0] = r0;
@@ -486,7 +478,6 @@ void FixMortar::create_bonds()
         b[KS] = ks.ks;
         b[CN] = ks.cn;
         b[CS] = ks.cs;
-        nbond_[i]++;
       }
     }
     MPI_Allreduce(&mine, &total, 1, MPI_LMP_BIGINT, MPI_SUM, world);
@@ -494,18 +485,6 @@ void FixMortar::create_bonds()
                    "%g <= r <= %g", id, static_cast<long long>(total), req.type,
                    req.group1.c_str(), req.group2.c_str(), req.rmin, req.rmax));
   }
-}
-
-void FixMortar::grow_slots(int newmax)
-{
-  double **fresh = NULL;
-  memory->create(fresh, std::max(1, nmax_), newmax * NSLOT, "mortar:bonds");
-  for (int i = 0; i < atom->nlocal; i++)
-    memcpy(fresh[i], bonds_[i], sizeof(double) * nbond_[i] * NSLOT);
-  memory->destroy(bonds_);
-  bonds_ = fresh;
-  maxbond = newmax;
-  comm->maxexchange_fix = std::max(comm->maxexchange_fix, 1 + maxbond * NSLOT);
 }
 
 /* ---- forces ------------------------------------------------------------ */
@@ -517,8 +496,8 @@ void FixMortar::refresh_springs()
 {
   double *rmass = atom->rmass;
   for (int i = 0; i < atom->nlocal; i++)
-    for (int m = 0; m < nbond_[i]; m++) {
-      double *b = bonds_[i] + m * NSLOT;
+    for (int m = 0; m < h->bonds_of(i); m++) {
+      double *b = h->slot(i, m);
       const int j = atom->map(static_cast<int>(b[PARTNER]));
       if (j < 0)
         fail_one(format("fix %s mortar: bond partner %d of atom %d is missing at setup (step "
@@ -587,13 +566,13 @@ void FixMortar::compute_bonds(bool setup_call, int vflag)
 
 void FixMortar::build_store()
 {
-  write_back();
+  h->write_back();
   double *radius = atom->radius;
   int *tag = atom->tag;
-  store.clear();
+  h->store.clear();
   for (int i = 0; i < atom->nlocal; i++)
-    for (int m = 0; m < nbond_[i]; m++) {
-      const double *b = bonds_[i] + m * NSLOT;
+    for (int m = 0; m < h->bonds_of(i); m++) {
+      const double *b = h->slot(i, m);
       const int partner = static_cast<int>(b[PARTNER]);
       const int type = static_cast<int>(b[TYPE]);
       int j = atom->map(partner);
@@ -605,50 +584,20 @@ void FixMortar::build_store()
                         static_cast<long long>(update->ntimestep), reach_));
       j = domain->closest_image(i, j);
       const mortar::Strength &st = coeff[type].strength;
-      store.add(i, j, type, m, b[R0], b[US], mortar::contact_fraction(radius[i], radius[j]),
-                b[KN], b[KS], b[CN], b[CS], st);
+      h->store.add(i, j, type, m, b, mortar::contact_fraction(radius[i], radius[j]), st);
     }
-  store.ncalls = neighbor->ncalls;
-  store.valid = true;
-  store.advanced = false;
-}
-
-void FixMortar::write_back()
-{
-  if (!store.valid || !store.advanced) return;
-  const int n = store.size();
-  for (int k = 0; k < n; k++) {
-    if (store.slot[k] < 0) continue;
-    bonds_[store.rows[3 * k]][store.slot[k] * NSLOT + US] = store.us[k];
-  }
-  store.advanced = false;
-}
-
-/* Broken bonds (type 0 in their slot) leave the slots. */
-
-void FixMortar::remove_broken()
-{
-  write_back();
-  for (int i = 0; i < atom->nlocal; i++) {
-    int kept = 0;
-    for (int m = 0; m < nbond_[i]; m++) {
-      const double *b = bonds_[i] + m * NSLOT;
-      if (b[TYPE] == 0.0) continue;
-      if (kept != m) memcpy(bonds_[i] + kept * NSLOT, b, sizeof(double) * NSLOT);
-      kept++;
-    }
-    nbond_[i] = kept;
-  }
-  store.valid = false;
+  h->store.ncalls = neighbor->ncalls;
+  h->store.valid = true;
+  h->store.advanced = false;
 }
 
 template <bool DAMPED> void FixMortar::eval_bonds(double dt, int vflag)
 {
-  if (!store.valid || store.ncalls != neighbor->ncalls) build_store();
+  if (!h->store.valid || h->store.ncalls != neighbor->ncalls) build_store();
   double **x = atom->x;
   int *tag = atom->tag;
   const bool tally = vflag && vflag_global;
-  const int nbond = store.size();
+  const int nbond = h->store.size();
   static const double no_types[1] = {0.0};
   static const mortar::Strength no_strength[1] = {mortar::Strength()};
 
@@ -663,23 +612,23 @@ template <bool DAMPED> void FixMortar::eval_bonds(double dt, int vflag)
   bool broke = false;
   for (int start = 0; start < nbond; start += mortar::kChunkSize) {
     const int count = std::min(mortar::kChunkSize, nbond - start);
-    int *rows = &store.rows[3 * start];
+    int *rows = &h->store.rows[3 * start];
     in.rows = rows;
-    in.us = &store.us[start];
-    in.r0 = &store.r0[start];
-    in.fraction = &store.fraction[start];
-    in.kn_bond = &store.kn[start];
-    in.ks_bond = &store.ks[start];
-    in.cn_bond = &store.cn[start];
-    in.cs_bond = &store.cs[start];
-    in.tension_bond = &store.tension[start];
-    in.cohesion_bond = &store.cohesion[start];
-    in.friction_bond = &store.friction[start];
+    in.us = &h->store.us[start];
+    in.r0 = &h->store.r0[start];
+    in.fraction = &h->store.fraction[start];
+    in.kn_bond = &h->store.kn[start];
+    in.ks_bond = &h->store.ks[start];
+    in.cn_bond = &h->store.cn[start];
+    in.cs_bond = &h->store.cs[start];
+    in.tension_bond = &h->store.tension[start];
+    in.cohesion_bond = &h->store.cohesion[start];
+    in.friction_bond = &h->store.friction[start];
     const int flags = mortar::law_pass<DAMPED, true, true, false>(in, count, 0, out);
     if (flags & mortar::LawChunk::nonfinite)
       for (int c = 0; c < count; c++)
-        if (rows[3 * c + 2] > 0 && !std::isfinite(out.fx[c] + out.fy[c] + store.us[start + c]))
-          report_nonfinite(rows[3 * c], rows[3 * c + 1], store.r0[start + c], store.us[start + c]);
+        if (rows[3 * c + 2] > 0 && !std::isfinite(out.fx[c] + out.fy[c] + h->store.us[start + c]))
+          report_nonfinite(rows[3 * c], rows[3 * c + 1], h->store.r0[start + c], h->store.us[start + c]);
     if (flags & mortar::LawChunk::broken)
       for (int c = 0; c < count; c++) {
         if (!out.failure[c]) continue;
@@ -689,9 +638,9 @@ template <bool DAMPED> void FixMortar::eval_bonds(double dt, int vflag)
         domain->remap(mid);
         breaks.record({update->ntimestep, tag[i], tag[j], mid[0], mid[1], out.failure[c],
                        out.fn_el[c], out.fs_el[c], rows[3 * c + 2]});
-        bonds_[i][store.slot[start + c] * NSLOT + TYPE] = 0.0;
+        h->slot(i, h->store.slot[start + c])[TYPE] = 0.0;
         rows[3 * c + 2] = 0;
-        store.slot[start + c] = -1;
+        h->store.slot[start + c] = -1;
         broke = true;
       }
     // forces and torques of local and ghost atoms, summed back to the
@@ -710,8 +659,8 @@ template <bool DAMPED> void FixMortar::eval_bonds(double dt, int vflag)
       }
     }
   }
-  store.advanced = true;
-  if (broke) remove_broken();
+  h->store.advanced = true;
+  if (broke) h->remove_broken();
 }
 
 /* A NaN or infinite bond force would spread silently through the system:
@@ -749,8 +698,8 @@ void FixMortar::process_breaks()
 {
   long long all[2];
   breaks.process(world, all);
-  broken_tension += all[0];
-  broken_shear += all[1];
+  h->broken_tension += all[0];
+  h->broken_shear += all[1];
 }
 
 void FixMortar::refresh_local_array()
@@ -763,7 +712,7 @@ void FixMortar::refresh_local_array()
 bigint FixMortar::count_intact() const
 {
   bigint mine = 0, all = 0;
-  for (int i = 0; i < atom->nlocal; i++) mine += nbond_[i];
+  for (int i = 0; i < atom->nlocal; i++) mine += h->bonds_of(i);
   MPI_Allreduce(&mine, &all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
   return all;
 }
@@ -780,8 +729,8 @@ double FixMortar::critical_timestep()
   }
   std::fill(coordination, coordination + nall, 0.0);
   for (int i = 0; i < nlocal; i++)
-    for (int m = 0; m < nbond_[i]; m++) {
-      const int j = atom->map(static_cast<int>(bonds_[i][m * NSLOT + PARTNER]));
+    for (int m = 0; m < h->bonds_of(i); m++) {
+      const int j = atom->map(static_cast<int>(h->slot(i, m)[PARTNER]));
       if (j < 0) continue;
       coordination[i] += 1.0;
       coordination[j] += 1.0;
@@ -794,8 +743,8 @@ double FixMortar::critical_timestep()
   double *rmass = atom->rmass;
   auto each_bond = [&](auto visit) {
     for (int i = 0; i < nlocal; i++)
-      for (int m = 0; m < nbond_[i]; m++) {
-        const double *b = bonds_[i] + m * NSLOT;
+      for (int m = 0; m < h->bonds_of(i); m++) {
+        const double *b = h->slot(i, m);
         int j = atom->map(static_cast<int>(b[PARTNER]));
         if (j < 0) continue;
         j = domain->closest_image(i, j);
@@ -825,7 +774,7 @@ void FixMortar::check_timestep()
   const double dt = update->dt;
   const bigint intact = count_intact();
   std::string msg = mortar::timestep_report(id, static_cast<long long>(intact),
-                                            static_cast<long long>(broken_tension + broken_shear),
+                                            static_cast<long long>(h->broken_tension + h->broken_shear),
                                             dt, dtc);
   if (vpmax > 0.0) msg += mortar::seed_bound_text(dmin_all / vpmax);
   // decks that loop over short runs (LIGGGHTS has no fix halt) would repeat
@@ -850,9 +799,9 @@ double FixMortar::compute_vector(int n)
   process_breaks();    // collective, like every caller of compute_vector
   switch (n) {
     case 0: return static_cast<double>(count_intact());
-    case 1: return static_cast<double>(broken_tension + broken_shear);
-    case 2: return static_cast<double>(broken_tension);
-    case 3: return static_cast<double>(broken_shear);
+    case 1: return static_cast<double>(h->broken_tension + h->broken_shear);
+    case 2: return static_cast<double>(h->broken_tension);
+    case 3: return static_cast<double>(h->broken_shear);
     case 4:
       if (dtcrit_step != update->ntimestep) {
         dtcrit_value = critical_timestep();
@@ -863,97 +812,17 @@ double FixMortar::compute_vector(int n)
   return 0.0;
 }
 
-/* ---- per-atom bonds: grow, copy, migrate, restart ---------------------- */
-
-void FixMortar::grow_arrays(int nmax)
-{
-  if (nmax <= nmax_ && bonds_) return;
-  const int n = std::max(1, nmax);
-  memory->grow(nbond_, n, "mortar:nbond");
-  memory->grow(bonds_, n, maxbond * NSLOT, "mortar:bonds");
-  for (int i = nmax_; i < n; i++) nbond_[i] = 0;
-  nmax_ = n;
-}
-
-void FixMortar::copy_arrays(int i, int j, int)
-{
-  write_back();    // the store addresses atoms by index
-  store.valid = false;
-  nbond_[j] = nbond_[i];
-  memcpy(bonds_[j], bonds_[i], sizeof(double) * nbond_[i] * NSLOT);
-}
-
-void FixMortar::set_arrays(int i)
-{
-  nbond_[i] = 0;
-}
-
-int FixMortar::pack_exchange(int i, double *buf)
-{
-  write_back();
-  store.valid = false;
-  buf[0] = nbond_[i];
-  memcpy(buf + 1, bonds_[i], sizeof(double) * nbond_[i] * NSLOT);
-  return 1 + nbond_[i] * NSLOT;
-}
-
-int FixMortar::unpack_exchange(int nlocal, double *buf)
-{
-  const int n = static_cast<int>(buf[0]);
-  if (n > maxbond)
-    fail_one(format("fix %s mortar: an arriving atom has %d bonds, more than the %d slots", id, n,
-                    maxbond));
-  nbond_[nlocal] = n;
-  memcpy(bonds_[nlocal], buf + 1, sizeof(double) * n * NSLOT);
-  return 1 + n * NSLOT;
-}
-
-int FixMortar::pack_restart(int i, double *buf)
-{
-  write_back();
-  const int n = 2 + nbond_[i] * NSLOT;
-  buf[0] = n;    // other fixes skip this record by its length
-  buf[1] = nbond_[i];
-  memcpy(buf + 2, bonds_[i], sizeof(double) * nbond_[i] * NSLOT);
-  return n;
-}
-
-void FixMortar::unpack_restart(int nlocal, int nth)
-{
-  double **extra = atom->extra;
-  int m = 0;
-  for (int k = 0; k < nth; k++) m += static_cast<int>(extra[nlocal][m]);
-  const int n = static_cast<int>(extra[nlocal][m + 1]);
-  if (n < 0 || n > maxbond || static_cast<int>(extra[nlocal][m]) != 2 + n * NSLOT)
-    fail_one(format("fix %s mortar: restart record of atom %d is not a fix mortar record "
-                    "(%d bonds, %d slots)", id, atom->tag[nlocal], n, maxbond));
-  nbond_[nlocal] = n;
-  memcpy(bonds_[nlocal], &extra[nlocal][m + 2], sizeof(double) * n * NSLOT);
-}
-
-int FixMortar::size_restart(int i)
-{
-  return 2 + nbond_[i] * NSLOT;
-}
-
-int FixMortar::maxsize_restart()
-{
-  return 2 + maxbond * NSLOT;
-}
-
-/* Global restart record: version, types, slots, counters, then per type
-   set speeds kn ks vp vs damp tension cohesion friction. */
+/* Global restart record: format version, types, then per type the
+   coefficients (mortar_coeff.h); the bonds and the break counters are in
+   fix MORTAR_HISTORY's records. */
 
 void FixMortar::write_restart(FILE *fp)
 {
   process_breaks();    // every rank writes its part of the restart: collective
   if (comm->me != 0) return;
   std::vector<double> list;
-  list.push_back(2.0);    // format version (2: 8 values per bond slot)
+  list.push_back(3.0);    // format version (3: bonds in MORTAR_HISTORY)
   list.push_back(nbondtypes);
-  list.push_back(maxbond);
-  list.push_back(static_cast<double>(broken_tension));
-  list.push_back(static_cast<double>(broken_shear));
   for (int t = 1; t <= nbondtypes; t++) {
     double row[mortar::kCoeffDoubles];
     mortar::pack_coeff(coeff[t], row);
@@ -967,19 +836,15 @@ void FixMortar::write_restart(FILE *fp)
 void FixMortar::restart(char *buf)
 {
   const double *list = reinterpret_cast<double *>(buf);
-  if (list[0] != 2.0)
+  if (list[0] != 3.0)
     fail_all(format("fix %s mortar: the restart file's fix mortar record has an unknown format",
                     id));
   const int ntypes = static_cast<int>(list[1]);
   if (ntypes != nbondtypes)
     fail_all(format("fix %s mortar: the restart file has %d bond types, this fix %d: give "
                     "'bondtypes %d'", id, ntypes, nbondtypes, ntypes));
-  const int slots = static_cast<int>(list[2]);
-  broken_tension = static_cast<bigint>(list[3]);
-  broken_shear = static_cast<bigint>(list[4]);
   for (int t = 1; t <= nbondtypes; t++)
-    coeff[t] = mortar::unpack_coeff(list + 5 + mortar::kCoeffDoubles * (t - 1));
-  if (slots > maxbond) grow_slots(slots);
+    coeff[t] = mortar::unpack_coeff(list + 2 + mortar::kCoeffDoubles * (t - 1));
 }
 
 /* ---- communication ------------------------------------------------------ */
@@ -1027,7 +892,7 @@ void FixMortar::unpack_reverse_comm(int n, int *list, double *buf)
 
 double FixMortar::memory_usage()
 {
-  return static_cast<double>(nmax_) * (maxbond * NSLOT * sizeof(double) + sizeof(int)) +
+  return
          static_cast<double>(maxfbuf) * 6 * sizeof(double) +
          static_cast<double>(maxcoord) * sizeof(double) +
          breaks.memory_usage();

@@ -23,6 +23,7 @@
 #include "fix.h"
 #include "mortar_breaks.h"
 #include "mortar_coeff.h"
+#include "fix_mortar_history_liggghts.h"
 #include "mortar_law.h"
 
 #include <cstdio>
@@ -35,11 +36,12 @@ using LAMMPS_NS::bigint;
 
 class FixMortar : public LAMMPS_NS::Fix {
  public:
-  // One bond slot: partner ID, bond type, reference length, tangential
-  // displacement, then the bond's spring and dashpot constants (a cache:
-  // they depend on the masses and r0 when given by vp/vs; refreshed at every
-  // setup, so that fix_modify bond_coeff or set mass between runs apply).
-  enum { PARTNER = 0, TYPE = 1, R0 = 2, US = 3, KN = 4, KS = 5, CN = 6, CS = 7, NSLOT = 8 };
+  // The slot layout of fix MORTAR_HISTORY, which holds the bonds.
+  enum {
+    PARTNER = FixMortarHistory::PARTNER, TYPE = FixMortarHistory::TYPE, R0 = FixMortarHistory::R0,
+    US = FixMortarHistory::US, KN = FixMortarHistory::KN, KS = FixMortarHistory::KS,
+    CN = FixMortarHistory::CN, CS = FixMortarHistory::CS, NSLOT = FixMortarHistory::NSLOT
+  };
   enum class DtCheck { off, warn, error };
 
   // Coefficients of one bond type: the keywords of LAMMPS's bond_coeff
@@ -62,15 +64,6 @@ class FixMortar : public LAMMPS_NS::Fix {
   double compute_vector(int);
   double extend_cut_ghost();
 
-  void grow_arrays(int);
-  void copy_arrays(int, int, int);
-  void set_arrays(int);
-  int pack_exchange(int, double *);
-  int unpack_exchange(int, double *);
-  int pack_restart(int, double *);
-  void unpack_restart(int, int);
-  int size_restart(int);
-  int maxsize_restart();
   void write_restart(FILE *);
   void restart(char *);
   int pack_comm(int, int *, double *, int, int *);
@@ -81,9 +74,9 @@ class FixMortar : public LAMMPS_NS::Fix {
 
   // For the ID_bonds local array and the tests (the slots are up to date
   // after sync()).
-  void sync() { write_back(); }
-  int bonds_of(int i) const { return nbond_[i]; }
-  const double *slot(int i, int m) const { return bonds_[i] + m * NSLOT; }
+  void sync() { h->write_back(); }
+  int bonds_of(int i) const { return h->bonds_of(i); }
+  const double *slot(int i, int m) const { return h->slot(i, m); }
   mortar::Springs springs_of(int type, double mi, double mj, double r0) const;
   int bond_types() const { return nbondtypes; }
 
@@ -92,10 +85,7 @@ class FixMortar : public LAMMPS_NS::Fix {
   std::vector<Coeff> coeff;    // 1..nbondtypes
 
   // per-atom bonds (owned by the atom of the smaller ID)
-  int *nbond_;
-  double **bonds_;
-  int maxbond;                 // slots per atom, the same on every rank
-  int nmax_;
+  FixMortarHistory *h;         // holds the bonds (outlives this fix)
 
   struct CreateRequest {
     int group1bit, group2bit, type;
@@ -120,7 +110,6 @@ class FixMortar : public LAMMPS_NS::Fix {
   int check_every;             // steps between checks for non-finite atom state (0 = off)
 
   mortar::BreakBook breaks;
-  bigint broken_tension, broken_shear;
 
   bigint dtcrit_step;
   double dtcrit_value;
@@ -130,44 +119,7 @@ class FixMortar : public LAMMPS_NS::Fix {
   void add_create_request(int narg, char **arg);
   void create_bonds();
   void refresh_springs();
-  void grow_slots(int newmax);
-  // The bonds in the layout of LAMMPS's bond list (see build_store).
-  struct Store {
-    std::vector<int> rows;    // owner, partner (closest image), type; 3 per bond
-    std::vector<int> slot;    // the owner's slot, -1 once broken
-    std::vector<double> r0, us, fraction, kn, ks, cn, cs, tension, cohesion, friction;
-    bigint ncalls = -1;
-    bool valid = false, advanced = false;
-    int size() const { return static_cast<int>(slot.size()); }
-    void clear()
-    {
-      rows.clear();
-      slot.clear();
-      for (std::vector<double> *v : {&r0, &us, &fraction, &kn, &ks, &cn, &cs, &tension,
-                                     &cohesion, &friction})
-        v->clear();
-    }
-    void add(int i, int j, int type, int m, double r0_, double us_, double fraction_,
-             double kn_, double ks_, double cn_, double cs_, const mortar::Strength &s)
-    {
-      rows.insert(rows.end(), {i, j, type});
-      slot.push_back(m);
-      r0.push_back(r0_);
-      us.push_back(us_);
-      fraction.push_back(fraction_);
-      kn.push_back(kn_);
-      ks.push_back(ks_);
-      cn.push_back(cn_);
-      cs.push_back(cs_);
-      tension.push_back(s.tension);
-      cohesion.push_back(s.cohesion);
-      friction.push_back(s.friction);
-    }
-  };
-  Store store;
   void build_store();
-  void write_back();
-  void remove_broken();
   void compute_bonds(bool setup_call, int vflag);
   template <bool DAMPED> void eval_bonds(double dt, int vflag);
   void process_breaks();

@@ -9,6 +9,7 @@
 #include "mortar_liggghts_register.h"
 
 #include "fix_mortar_bonds_liggghts.h"
+#include "fix_mortar_history_liggghts.h"
 #include "fix_mortar_liggghts.h"
 #include "lammps.h"
 #include "modify.h"
@@ -47,6 +48,7 @@ void register_styles(LAMMPS_NS::LAMMPS *lmp)
   FixMap *map = lmp->modify->*member_of(FixMapMember());
   (*map)["mortar"] = &create<FixMortar>;
   (*map)["MORTAR_BONDS"] = &create<FixMortarBonds>;
+  (*map)["MORTAR_HISTORY"] = &create<FixMortarHistory>;
 }
 
 }    // namespace mortar_liggghts

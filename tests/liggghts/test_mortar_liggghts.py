@@ -244,7 +244,7 @@ timestep 0.002
 {LAT_THERMO}{dump}run 1000
 """
     r2 = lg.run("liggghts", part2, tmp_path / "rst", name="in.part2", logname="log2.txt")
-    assert "Resetting per-atom state of Fix m Style mortar" in r2.log
+    assert "Resetting per-atom state of Fix MORTAR_HISTORY Style MORTAR_HISTORY" in r2.log
     a = lg.dump_frames(tmp_path / "ref" / "atoms.dump")[2000]
     b = lg.dump_frames(tmp_path / "rst" / "atoms.dump")[2000]
     for k in ("x", "y", "vx", "vy", "omegaz"):
@@ -257,6 +257,28 @@ timestep 0.002
     assert [(x["step"], x["id1"], x["id2"]) for x in later] == \
         [(x["step"], x["id1"], x["id2"]) for x in lg.parse_breaklog(tmp_path / "rst" /
                                                                      "breaks2.log")]
+
+
+def test_unfix_and_new_fix_keep_the_bonds(tmp_path):
+    """run 1000, `unfix m`, `fix m all mortar` again (coefficients given
+    again), run 1000 == run 2000 in one go: the bonds and the break counts
+    live in fix MORTAR_HISTORY, not in fix m."""
+    scene = lattice_scene(6, 5, fix="log breaks.log")
+    coeff = "kn 200 ks 80 tension 0.6 cohesion 1.2 friction 0.3"
+    dump = ("dump d all custom 1000 atoms.dump id x y vx vy omegaz\n"
+            "dump_modify d format \"%d %.17g %.17g %.17g %.17g %.17g\" sort id\n")
+    ref = lg.run("liggghts", lg.liggghts_deck(scene, "run 2000", thermo_text=LAT_THERMO + dump),
+                 tmp_path / "ref")
+    again = (f"run 1000\nunfix m\nfix m all mortar bondtypes 1 log breaks2.log\n"
+             f"fix_modify m bond_coeff 1 {coeff}\n{LAT_THERMO}run 1000")
+    r2 = lg.run("liggghts", lg.liggghts_deck(scene, again, thermo_text=LAT_THERMO + dump),
+                tmp_path / "again")
+    a = lg.dump_frames(tmp_path / "ref" / "atoms.dump")[2000]
+    b = lg.dump_frames(tmp_path / "again" / "atoms.dump")[2000]
+    for k in ("x", "y", "vx", "vy", "omegaz"):
+        assert np.max(np.abs(a[k] - b[k])) < 1e-12, k
+    assert np.array_equal(ref.blocks[-1][-1, 1:5], r2.blocks[-1][-1, 1:5])
+    assert ref.blocks[-1][-1, 2] > 0, "the scene should break some bonds"
 
 
 def test_two_ranks_match_one_with_migration(tmp_path):

@@ -1,0 +1,95 @@
+/* Internal fix MORTAR_HISTORY of the LIGGGHTS adapter: the one owner of the
+   mortar bonds and their history, as fix MORTAR_HISTORY is in the LAMMPS
+   adapter (src_extension/lammps/fix_mortar_history.h). LIGGGHTS has no
+   breakable bonds of its own, so the bonds themselves live here: each bond
+   in a slot of the atom of the smaller ID (partner ID, type, r0, us and the
+   bond's constants), slots that LIGGGHTS grows, sorts, migrates and writes
+   to restart files, plus the bond-ordered store the force loop streams
+   through, built from the slots after each neighbour build and written back
+   before atoms move and at the end of a run.
+
+   Created by fix mortar (ID MORTAR_HISTORY) and kept when fix mortar is
+   removed or defined again, so that `unfix` and a new `fix ... mortar`
+   lose no bond. Not meant to be defined by hand. */
+
+#ifndef MORTAR_FIX_MORTAR_HISTORY_LIGGGHTS_H
+#define MORTAR_FIX_MORTAR_HISTORY_LIGGGHTS_H
+
+#include "fix.h"
+#include "mortar_law.h"
+
+#include <vector>
+
+namespace mortar_liggghts {
+
+using LAMMPS_NS::bigint;
+
+class FixMortarHistory : public LAMMPS_NS::Fix {
+ public:
+  static constexpr const char *kId = "MORTAR_HISTORY";
+  // One bond slot: partner ID, bond type, reference length, tangential
+  // displacement, then the bond's spring and dashpot constants (a cache:
+  // they depend on the masses and r0 when given by vp/vs; refreshed at every
+  // setup, so that fix_modify bond_coeff or set mass between runs apply).
+  enum { PARTNER = 0, TYPE = 1, R0 = 2, US = 3, KN = 4, KS = 5, CN = 6, CS = 7, NSLOT = 8 };
+
+  // The bonds in the layout of LAMMPS's bond list.
+  struct Store {
+    std::vector<int> rows;    // owner, partner (closest image), type; 3 per bond
+    std::vector<int> slot;    // the owner's slot, -1 once broken
+    std::vector<double> r0, us, fraction, kn, ks, cn, cs, tension, cohesion, friction;
+    bigint ncalls = -1;
+    bool valid = false, advanced = false;
+    int size() const { return static_cast<int>(slot.size()); }
+    void clear();
+    void add(int i, int j, int type, int m, const double *b, double fraction_,
+             const mortar::Strength &s);
+  };
+
+  FixMortarHistory(LAMMPS_NS::LAMMPS *, int, char **);
+  ~FixMortarHistory();
+  int setmask();
+  void pre_exchange();
+  void post_run();
+
+  void grow_arrays(int);
+  void copy_arrays(int, int, int);
+  void set_arrays(int);
+  int pack_exchange(int, double *);
+  int unpack_exchange(int, double *);
+  int pack_restart(int, double *);
+  void unpack_restart(int, int);
+  int size_restart(int);
+  int maxsize_restart();
+  void write_restart(FILE *);
+  void restart(char *);
+  double memory_usage();
+
+  // The fix, created if it does not exist yet.
+  static FixMortarHistory *instance(LAMMPS_NS::LAMMPS *);
+
+  int bonds_of(int i) const { return nbond[i]; }
+  double *slot(int i, int m) { return bonds[i] + m * NSLOT; }
+  // A new bond of local atom i in its next slot (grow_slots first).
+  double *add_slot(int i) { return bonds[i] + NSLOT * nbond[i]++; }
+  int slots_per_atom() const { return maxbond; }
+  void grow_slots(int newmax);
+
+  // Store -> slots (no-op if the slots are up to date).
+  void write_back();
+  // Broken bonds (type 0 in their slot) leave the slots.
+  void remove_broken();
+
+  Store store;
+  bigint broken_tension = 0, broken_shear = 0;
+
+ private:
+  int *nbond;
+  double **bonds;
+  int maxbond;    // slots per atom, the same on every rank
+  int nmax;
+};
+
+}    // namespace mortar_liggghts
+
+#endif
