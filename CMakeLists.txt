@@ -35,6 +35,9 @@ add_library(mortar SHARED
   src_extension/lammps/fix_mortar.cpp
   src_extension/lammps/fix_mortar_bonds.cpp
   src_extension/lammps/fix_mortar_history.cpp
+  src_extension/lammps/fix_viscous_sphere.cpp
+  src_extension/lammps/fix_damping_cundall.cpp
+  src_extension/lammps/damping_scale.cpp
   src_extension/lammps/mortar_register.cpp)
 target_include_directories(mortar PUBLIC ${LAMMPS_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/src_extension/lammps)
 target_compile_definitions(mortar PUBLIC LAMMPS_SMALLBIG)

@@ -6,7 +6,9 @@
 #include "bond_mortar.h"
 #include "fix_mortar.h"
 #include "fix_mortar_bonds.h"
+#include "fix_damping_cundall.h"
 #include "fix_mortar_history.h"
+#include "fix_viscous_sphere.h"
 #include "force.h"
 #include "lammps.h"
 #include "lammpsplugin.h"
@@ -31,6 +33,13 @@ template <class F> void *plugin_fix(void *lmp, int narg, char **arg)
   return new F(static_cast<LAMMPS *>(lmp), narg, arg);
 }
 
+// The particle-damping fixes the engine lacks (Debian 12's LAMMPS has
+// neither, 4Feb2025 has damping/cundall in GRANULAR): theirs wins.
+bool engine_has_fix(LAMMPS *lmp, const char *style)
+{
+  return lmp->modify->fix_map->find(style) != lmp->modify->fix_map->end();
+}
+
 }    // namespace
 
 extern "C" int mortar_register(void *lammps_handle)
@@ -40,7 +49,16 @@ extern "C" int mortar_register(void *lammps_handle)
   (*lmp->modify->fix_map)["mortar"] = &create_fix<FixMortar>;
   (*lmp->modify->fix_map)["MORTAR_BONDS"] = &create_fix<FixMortarBonds>;
   (*lmp->modify->fix_map)["MORTAR_HISTORY"] = &create_fix<FixMortarHistory>;
-  return 4;
+  int registered = 4;
+  if (!engine_has_fix(lmp, "viscous/sphere")) {
+    (*lmp->modify->fix_map)["viscous/sphere"] = &create_fix<MortarFixViscousSphere>;
+    registered++;
+  }
+  if (!engine_has_fix(lmp, "damping/cundall")) {
+    (*lmp->modify->fix_map)["damping/cundall"] = &create_fix<MortarFixDampingCundall>;
+    registered++;
+  }
+  return registered;
 }
 
 extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
@@ -72,4 +90,18 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.info = "history of the mortar bonds (created by bond_style mortar and fix mortar)";
   plugin.creator.v2 = &plugin_fix<FixMortarHistory>;
   reg(&plugin, lmp);
+
+  LAMMPS *engine = static_cast<LAMMPS *>(lmp);
+  if (!engine_has_fix(engine, "viscous/sphere")) {
+    plugin.name = "viscous/sphere";
+    plugin.info = "rotational viscous damping, torque = -gamma omega";
+    plugin.creator.v2 = &plugin_fix<MortarFixViscousSphere>;
+    reg(&plugin, lmp);
+  }
+  if (!engine_has_fix(engine, "damping/cundall")) {
+    plugin.name = "damping/cundall";
+    plugin.info = "Cundall's local non-viscous damping of forces and torques";
+    plugin.creator.v2 = &plugin_fix<MortarFixDampingCundall>;
+    reg(&plugin, lmp);
+  }
 }

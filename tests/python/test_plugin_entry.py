@@ -48,12 +48,18 @@ def test_lammpsplugin_init_registers_bond_and_fixes():
     lib.lammpsplugin_init.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p]
     lib.lammpsplugin_init(lmp.lmp, ctypes.c_void_p(1234), ctypes.cast(callback, ctypes.c_void_p))
 
+    # the damping fixes only where the engine lacks them
+    damping = [("fix", n) for n in DAMPING_FIXES if not lmp.has_style("fix", n)]
     assert [(s, n) for s, n, *_ in seen] == [("bond", "mortar"), ("fix", "mortar"),
-                                             ("fix", "MORTAR_BONDS"), ("fix", "MORTAR_HISTORY")]
+                                             ("fix", "MORTAR_BONDS"),
+                                             ("fix", "MORTAR_HISTORY")] + damping
     assert all(v == lmp.version() or v.startswith("29 Sep 2021") for _, _, v, *_ in seen)
     assert all(has_creator for *_, has_creator, _, _ in seen)
     assert all(handle == 1234 for *_, handle, _ in seen)
     lmp.close()
+
+
+DAMPING_FIXES = ("viscous/sphere", "damping/cundall")
 
 
 def test_mortar_register_adds_the_styles_to_the_maps():
@@ -63,7 +69,9 @@ def test_mortar_register_adds_the_styles_to_the_maps():
     lmp = lammps_module.lammps(cmdargs=["-log", "none", "-screen", "none"])
     assert not lmp.has_style("bond", "mortar")
     assert not lmp.has_style("fix", "mortar")
-    assert lib.mortar_register(lmp.lmp) == 4
+    missing = [n for n in DAMPING_FIXES if not lmp.has_style("fix", n)]
+    assert lib.mortar_register(lmp.lmp) == 4 + len(missing)
+    assert all(lmp.has_style("fix", n) for n in DAMPING_FIXES)
     assert lmp.has_style("bond", "mortar")
     assert lmp.has_style("fix", "mortar")
     assert lmp.has_style("fix", "MORTAR_BONDS")

@@ -6,6 +6,7 @@
 // (fix nve/sphere + bond compute): half kick, drift, forces evaluated with the
 // half-step velocities, half kick.
 
+#include "mortar_damping.h"
 #include "mortar_law.h"
 
 #include <gtest/gtest.h>
@@ -1197,4 +1198,73 @@ TEST(Dynamics, LinearAndAngularMomentumConservedByVerlet) {
   EXPECT_NEAR(py, py0, 1e-12);
   EXPECT_NEAR(L, L0, 1e-11);
   EXPECT_GT(std::fabs(L0), 1e-3);
+}
+
+// ---------------------------------------------------------------------------
+// Moves between runs: tangential_move is the limit of the law's increments.
+
+TEST(TangentialMove, MatchesTheLawsIncrementsAlongAStraightPath)
+{
+  // disc j moved from (1, 0) to (1.3, 0.4) relative to i, no spin: integrate
+  // the law with small steps along the straight line and compare
+  const double x0 = 1.0, y0 = 0.0, x1 = 1.3, y1 = 0.4;
+  const int steps = 20000;
+  const double dt = 1.0 / steps;
+  mortar::State s{1.0, 0.0};
+  mortar::Springs k{1.0, 1.0, 0.0, 0.0};
+  mortar::Strength none;
+  for (int n = 1; n <= steps; n++) {
+    mortar::Kinematics q;
+    q.dx = x0 + (x1 - x0) * n * dt;    // the end of the step, as at a force computation
+    q.dy = y0 + (y1 - y0) * n * dt;
+    q.dvx = x1 - x0;
+    q.dvy = y1 - y0;
+    q.ri = q.rj = 0.5;
+    mortar::evaluate<false>(q, s, k, none, dt);
+  }
+  EXPECT_NEAR(mortar::tangential_move(x0, y0, x1, y1), s.us, 1e-9);
+}
+
+TEST(TangentialMove, RadialAndZeroMovesGiveNothing)
+{
+  EXPECT_EQ(mortar::tangential_move(1.0, 2.0, 2.0, 4.0), 0.0);
+  EXPECT_EQ(mortar::tangential_move(1.0, 2.0, 1.0, 2.0), 0.0);
+  // a perpendicular move h from (1, 0): asinh(h), sign of the cross product
+  EXPECT_NEAR(mortar::tangential_move(1.0, 0.0, 1.0, 0.2), std::asinh(0.2), 1e-15);
+  EXPECT_NEAR(mortar::tangential_move(1.0, 0.0, 1.0, -0.2), -std::asinh(0.2), 1e-15);
+}
+
+TEST(EvaluateStatic, ReportsTheStateWithoutAdvancingIt)
+{
+  mortar::State s{1.0, 0.01};
+  mortar::Springs k{100.0, 40.0, 0.0, 0.0};
+  const mortar::Result r =
+      mortar::evaluate_static(1.02, 0.0, 0.5, s, k, mortar::Strength());
+  EXPECT_NEAR(r.fn_elastic, 100.0 * 0.02, 1e-12);
+  EXPECT_NEAR(r.fs_elastic, -40.0 * 0.01, 1e-15);
+  EXPECT_NEAR(r.energy, 0.5 * (100.0 * 0.02 * 0.02 + 40.0 * 0.01 * 0.01), 1e-15);
+  EXPECT_EQ(s.us, 0.01);
+}
+
+// ---------------------------------------------------------------------------
+// Particle damping (mortar_damping.h).
+
+TEST(CundallDamping, ReducesDrivingAndIncreasesResistingForces)
+{
+  EXPECT_DOUBLE_EQ(mortar::cundall_factor(0.3, 2.0, 1.0), 0.7);
+  EXPECT_DOUBLE_EQ(mortar::cundall_factor(0.3, -2.0, -1.0), 0.7);
+  EXPECT_DOUBLE_EQ(mortar::cundall_factor(0.3, 2.0, -1.0), 1.3);
+  EXPECT_DOUBLE_EQ(mortar::cundall_factor(0.3, 2.0, 0.0), 0.7);    // sign(0) = +1
+  // the added force -gamma F sign(F v) never does positive work
+  for (double f : {-2.0, 3.0})
+    for (double v : {-1.0, 0.5}) {
+      const double added = f * (mortar::cundall_factor(0.4, f, v) - 1.0);
+      EXPECT_LE(added * v, 0.0);
+    }
+}
+
+TEST(ViscousTorque, OpposesTheSpin)
+{
+  EXPECT_DOUBLE_EQ(mortar::viscous_torque(0.5, 2.0), -1.0);
+  EXPECT_DOUBLE_EQ(mortar::viscous_torque(0.5, -2.0), 1.0);
 }

@@ -1,0 +1,89 @@
+/* fix damping/cundall: see fix_damping_cundall.h and docs/damping.md. */
+
+#include "fix_damping_cundall.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "modify.h"
+#include "mortar_damping.h"
+#include "utils.h"
+
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+MortarFixDampingCundall::MortarFixDampingCundall(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), gamma_l(0.0), gamma_a(0.0),
+    scale(lmp, std::string(arg[0]) + " damping/cundall")
+{
+  dynamic_group_allow = 1;
+  if (narg < 5)
+    error->all(FLERR, "fix {} damping/cundall: expected 'fix ID group damping/cundall gamma_l "
+                      "gamma_a [scale type ratio | scale v_name]'", id);
+  if (!atom->omega_flag || !atom->torque_flag)
+    error->all(FLERR, "fix {} damping/cundall needs per-atom omega and torque (atom_style "
+                      "sphere)", id);
+  const char *names[2] = {"gamma_l", "gamma_a"};
+  double *values[2] = {&gamma_l, &gamma_a};
+  for (int k = 0; k < 2; k++) {
+    *values[k] = utils::numeric(FLERR, arg[3 + k], false, lmp);
+    if (!(*values[k] >= 0.0 && *values[k] <= 1.0))
+      error->all(FLERR, "fix {} damping/cundall: {} must be in [0, 1] (a fraction of the "
+                        "force), got {}", id, names[k], arg[3 + k]);
+  }
+  scale.parse(narg, arg, 5);
+}
+
+int MortarFixDampingCundall::setmask()
+{
+  return POST_FORCE | MIN_POST_FORCE;
+}
+
+/* The damping scales the force present when it runs: a force added later
+   in the step is not damped. */
+
+void MortarFixDampingCundall::init()
+{
+  scale.init();
+  bool after = false;
+  for (int i = 0; i < modify->nfix; i++) {
+    Fix *other = modify->fix[i];
+    if (after && (other->setmask() & POST_FORCE) && comm->me == 0)
+      error->warning(FLERR, "fix {} damping/cundall: fix {} changes forces after it; those "
+                            "forces are not damped", id, other->id);
+    if (other == this) after = true;
+  }
+}
+
+void MortarFixDampingCundall::setup(int vflag)
+{
+  post_force(vflag);
+}
+
+void MortarFixDampingCundall::min_setup(int vflag)
+{
+  post_force(vflag);
+}
+
+void MortarFixDampingCundall::post_force(int)
+{
+  double **v = atom->v, **f = atom->f, **omega = atom->omega, **torque = atom->torque;
+  const int *mask = atom->mask;
+  scale.compute(igroup);
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    const double s = scale.of(i), gl = gamma_l * s, ga = gamma_a * s;
+    for (int k = 0; k < 3; k++) {
+      f[i][k] *= mortar::cundall_factor(gl, f[i][k], v[i][k]);
+      torque[i][k] *= mortar::cundall_factor(ga, torque[i][k], omega[i][k]);
+    }
+  }
+}
+
+void MortarFixDampingCundall::min_post_force(int vflag)
+{
+  post_force(vflag);
+}
