@@ -24,6 +24,17 @@ R = 0.5
 M = 2.0
 
 
+def engine_has_fix(style):
+    """Whether the installed LAMMPS has the fix style itself (then
+    libmortar does not register its own)."""
+    from lammps import lammps
+    lmp = lammps(cmdargs=["-log", "none", "-screen", "none"])
+    try:
+        return lmp.has_style("fix", style)
+    finally:
+        lmp.close()
+
+
 def one_disc(w0=0.0, v0=0.0, types=1):
     atoms = [(1, 1, 0.0, 0.0, R, M)] + ([(2, 2, 3.0, 0.0, R, M)] if types == 2 else [])
     vel = {a[0]: (v0, 0.0, w0) for a in atoms}
@@ -169,6 +180,9 @@ run             0
     ("fix d all damping/cundall 0.1 0.1 scale 1 2 scale v_x", "use one style of scale"),
 ])
 def test_bad_input_is_named(wd, line, message):
+    style = line.split()[3]
+    if engine_has_fix(style):
+        pytest.skip(f"this LAMMPS has its own fix {style}, with its own messages")
     deck = mt.header() + BASE + line + "\nrun 0\n"
     msg = mt.expect_error(deck, wd, files=one_disc())
     assert message in msg, msg
