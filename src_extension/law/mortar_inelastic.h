@@ -1,0 +1,224 @@
+// Inelastic laws of one mortar bond (issue 11), engine-independent: what
+// the bond's springs do beyond the seed's brittle limit. Each law is a
+// function of the spring's deformation and a few history values, checked
+// alone against its closed form (tests/unit/test_mortar_inelastic.cpp)
+// before any engine uses it.
+//
+// Sign conventions as in mortar_law.h: normal opening d = r - r0 (> 0
+// tension), normal force fn > 0 in tension; tangential slip us and force
+// fs = -ks (us - plastic slip) (the force on j along t).
+//
+// Units: any consistent set: forces [force], openings and slips
+// [distance], stiffnesses [force/distance], works of separation G
+// [force x distance].
+#ifndef MORTAR_INELASTIC_H
+#define MORTAR_INELASTIC_H
+
+#include <cmath>
+
+namespace mortar {
+
+// ---------------------------------------------------------------------------
+// 1. Normal softening (bond_coeff ... tension Ft gn G).
+//
+// Linear up to Ft at the opening d0 = Ft/kn, then a linear envelope down to
+// zero at d_u = 2 G / Ft, so that the whole work of separation is
+//   int_0^d_u F dd = Ft d_u / 2 = G
+// (fib Model Code 2010 eq. 5.1-9 gives G_F for concrete; per bond it is G_F
+// times the bond's share of the crack area). Needs d_u >= d0, i.e.
+// G >= Ft^2 / (2 kn). History: the largest opening reached, dmax (scalar
+// damage, never healing). Unloading and reloading follow the secant to the
+// origin, F = F_env(dmax) d / dmax; in compression (d < 0) the undamaged kn
+// acts (crack closure). The bond is broken once dmax >= d_u.
+struct NormalSoftening {
+  double kn = 0.0;    // force/distance
+  double ft = 0.0;    // peak force
+  double g = 0.0;     // work of separation, force x distance
+};
+
+// G below which the softening branch would rise (snap-back): an input error.
+inline double smallest_work_of_separation(double kn, double ft) { return ft * ft / (2.0 * kn); }
+
+inline double softening_envelope(const NormalSoftening &p, double d)
+{
+  const double d0 = p.ft / p.kn, du = 2.0 * p.g / p.ft;
+  if (d <= d0) return p.kn * d;
+  if (d >= du) return 0.0;
+  return p.ft * (du - d) / (du - d0);
+}
+
+struct SofteningResult {
+  double fn;       // normal force
+  bool broken;     // the opening reached d_u
+};
+
+// Normal force at opening d; dmax is advanced (history).
+inline SofteningResult softening_normal(const NormalSoftening &p, double d, double &dmax)
+{
+  if (d > dmax) dmax = d;
+  const double du = 2.0 * p.g / p.ft;
+  if (d <= 0.0) return {p.kn * d, dmax >= du};
+  const double d0 = p.ft / p.kn;
+  const double secant = dmax <= d0 ? p.kn : softening_envelope(p, dmax) / dmax;
+  return {secant * d, dmax >= du};
+}
+
+// ---------------------------------------------------------------------------
+// 2. Shear softening (bond_coeff ... cohesion c friction mu gs G).
+//
+// Elastic with ks from the plastic slip sp; the capacity is the seed's
+// eq. (4) with a cohesion that softens with the accumulated plastic slip
+// kappa,
+//   |fs| <= c (1 - kappa/kappa_u) + mu max(0, -fn),   kappa_u = 2 G / c.
+// Under zero normal force the force then rises with ks to c and falls
+// linearly to zero at the total slip 2 G / c, enclosing the work G
+// (a triangle of base 2G/c and height c: the softening in kappa is exactly
+// linear in the total slip too). Needs G > c^2 / (2 ks). Unloading is
+// elastic with ks from the plastic slip; the cohesion never heals. The
+// bond's cohesion is exhausted (the bond breaks in shear) once kappa >=
+// kappa_u; the contact pair style carries friction from then on.
+struct ShearSoftening {
+  double ks = 0.0;          // force/distance
+  double cohesion = 0.0;    // force
+  double friction = 0.0;    // -
+  double g = 0.0;           // force x distance
+};
+
+struct ShearState {
+  double sp = 0.0;       // plastic slip, distance
+  double kappa = 0.0;    // accumulated |plastic slip|, distance
+};
+
+struct ShearResult {
+  double fs;        // tangential force (on j along t)
+  bool broken;      // cohesion exhausted
+};
+
+inline double softened_cohesion(const ShearSoftening &p, double kappa)
+{
+  const double ku = 2.0 * p.g / p.cohesion;
+  return kappa >= ku ? 0.0 : p.cohesion * (1.0 - kappa / ku);
+}
+
+// Tangential force at slip us under normal force fn; the state advances
+// (return mapping of the linear softening: the trial force beyond the
+// capacity flows back onto it with the plastic modulus -c/kappa_u).
+inline ShearResult softening_shear(const ShearSoftening &p, double us, double fn, ShearState &s)
+{
+  const double ku = 2.0 * p.g / p.cohesion;
+  const double compression = fn < 0.0 ? -fn : 0.0;
+  const double trial = -p.ks * (us - s.sp);
+  const double capacity = softened_cohesion(p, s.kappa) + p.friction * compression;
+  const double excess = std::fabs(trial) - capacity;
+  if (excess <= 0.0) return {trial, s.kappa >= ku};
+  const double direction = trial > 0.0 ? 1.0 : -1.0;    // of the force
+  double flow = excess / (p.ks - p.cohesion / ku);     // the plastic slip increment
+  if (s.kappa + flow > ku) {                          // past exhaustion: pure friction
+    flow = (std::fabs(trial) - p.friction * compression) / p.ks;
+    s.kappa = ku;
+  } else {
+    s.kappa += flow;
+  }
+  s.sp -= direction * flow;    // fs = -ks (us - sp): the slip follows the force's opposite
+  return {-p.ks * (us - s.sp), s.kappa >= ku};
+}
+
+// ---------------------------------------------------------------------------
+// 3. Steel (bond_coeff ... yield Fy harden h rupture e).
+//
+// Elastic with kn up to |fn| = Fy, then the tangent slope h kn (linear
+// kinematic hardening, 0 <= h < 1); elastic unloading with kn; the plastic
+// elongation dp and the back force alpha in the history. With the plastic
+// modulus H = kn h / (1 - h), the return mapping of 1D kinematic hardening
+// (Simo & Hughes, Computational Inelasticity, box 1.4):
+//   trial f = kn (d - dp), xi = f - alpha;
+//   if |xi| > Fy: dl = (|xi| - Fy)/(kn + H), dp += dl sign xi,
+//                 alpha += H dl sign xi, f = kn (d - dp).
+// The bond ruptures (breaks in tension) when its strain d/r0 reaches e.
+struct Steel {
+  double kn = 0.0;                     // force/distance
+  double fy = 0.0;                     // yield force
+  double harden = 0.0;                 // h: tangent slope / kn, in [0, 1)
+  double rupture = HUGE_VAL;           // strain at rupture
+};
+
+struct SteelState {
+  double dp = 0.0;       // plastic elongation, distance
+  double alpha = 0.0;    // back force, force
+};
+
+struct SteelResult {
+  double fn;
+  bool ruptured;
+};
+
+inline SteelResult steel_normal(const Steel &p, double d, double r0, SteelState &s)
+{
+  const double plastic_modulus = p.kn * p.harden / (1.0 - p.harden);
+  const double trial = p.kn * (d - s.dp);
+  const double xi = trial - s.alpha;
+  const double excess = std::fabs(xi) - p.fy;
+  if (excess > 0.0) {
+    const double direction = xi > 0.0 ? 1.0 : -1.0;
+    const double dl = excess / (p.kn + plastic_modulus);
+    s.dp += direction * dl;
+    s.alpha += direction * plastic_modulus * dl;
+  }
+  return {p.kn * (d - s.dp), d / r0 >= p.rupture};
+}
+
+// ---------------------------------------------------------------------------
+// 4. Bar-concrete bond-slip (bond_coeff ... bondslip Fmax s1 s2 s3 Fres alpha).
+//
+// The shape of fib Model Code 2010's bond stress-slip curve (Table 6.1-1,
+// eq. 6.1-5 to 6.1-8) in force and slip units, for the monotonic envelope
+//   F(s) = Fmax (s/s1)^alpha                  0 <= s <= s1
+//        = Fmax                               s1 <= s <= s2
+//        = Fmax - (Fmax - Fres)(s - s2)/(s3 - s2)   s2 <= s <= s3
+//        = Fres                               s >= s3
+// (good bond: Fmax = 2.5 sqrt(fcm) x the bar surface of the bond, s1 =
+// 1 mm, s2 = 2 mm, s3 = clear rib spacing, Fres = 0.4 Fmax, alpha = 0.4).
+// The bond's elastic spring ks bounds the rising branch: monotonic loading
+// follows min(ks s, F(s)). Plastic slip sp and the largest slip reached
+// smax are the history: unloading and reloading are elastic with ks from
+// sp, the capacity at slip s is F(|s|) capped by F(smax) once smax has
+// passed s2 (the damage of the decay is kept in both directions). Never
+// breaks: beyond s3 the residual friction Fres remains.
+struct BondSlip {
+  double ks = 0.0;
+  double fmax = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0, fres = 0.0, alpha = 0.4;
+};
+
+struct BondSlipState {
+  double sp = 0.0;      // plastic slip
+  double smax = 0.0;    // largest |slip| reached
+};
+
+inline double bond_slip_envelope(const BondSlip &p, double s)
+{
+  if (s <= p.s1) return p.fmax * std::pow(s / p.s1, p.alpha);
+  if (s <= p.s2) return p.fmax;
+  if (s <= p.s3) return p.fmax - (p.fmax - p.fres) * (s - p.s2) / (p.s3 - p.s2);
+  return p.fres;
+}
+
+// Tangential force at slip us (fs = -ks (us - sp)); the state advances.
+inline double bond_slip_shear(const BondSlip &p, double us, BondSlipState &s)
+{
+  const double slip = std::fabs(us);
+  if (slip > s.smax) s.smax = slip;
+  double capacity = bond_slip_envelope(p, slip);
+  if (s.smax > p.s2) {
+    const double damaged = bond_slip_envelope(p, s.smax);
+    capacity = capacity < damaged ? capacity : damaged;
+  }
+  const double trial = -p.ks * (us - s.sp);
+  if (std::fabs(trial) <= capacity) return trial;
+  const double direction = trial > 0.0 ? 1.0 : -1.0;
+  s.sp = us + direction * capacity / p.ks;    // -ks (us - sp) = direction x capacity
+  return direction * capacity;
+}
+
+}    // namespace mortar
+
+#endif
