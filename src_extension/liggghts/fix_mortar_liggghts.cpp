@@ -332,6 +332,7 @@ double FixMortar::extend_cut_ghost()
 void FixMortar::setup(int vflag)
 {
   h->write_back();
+  adopt_data_file_bonds();
   if (!requests.empty()) {
     create_bonds();
     requests.clear();
@@ -382,6 +383,64 @@ void FixMortar::post_run()
 }
 
 /* ---- bond creation ----------------------------------------------------- */
+
+/* Bonds read by read_data (atom_style hybrid sphere molecular: the same
+   data files as LAMMPS's hybrid sphere bond) become mortar bonds at the
+   next setup, of the same type, with the reference length they have then
+   (as LAMMPS's bond_style mortar takes them), and leave LIGGGHTS's own bond
+   lists, which no bond style would compute. With newton off (required by
+   LIGGGHTS's granular pair styles) every bond is listed with both atoms;
+   the atom of the smaller ID keeps it. */
+
+void FixMortar::adopt_data_file_bonds()
+{
+  if (!atom->molecular || atom->nbonds == 0) return;
+  if (force->newton_bond)
+    fail_all(format("fix %s mortar: the data file's bonds become mortar bonds only with "
+                    "newton_bond off ('newton off', as LIGGGHTS's granular pair styles need)",
+                    id));
+  double **x = atom->x;
+  int *tag = atom->tag;
+  int need = 0;
+  for (int i = 0; i < atom->nlocal; i++) {
+    int mine = h->bonds_of(i);
+    for (int m = 0; m < atom->num_bond[i]; m++)
+      if (tag[i] < atom->bond_atom[i][m]) mine++;
+    need = std::max(need, mine);
+  }
+  int need_all = 0;
+  MPI_Allreduce(&need, &need_all, 1, MPI_INT, MPI_MAX, world);
+  h->grow_slots(need_all);
+  bigint adopted = 0, adopted_all = 0;
+  for (int i = 0; i < atom->nlocal; i++) {
+    for (int m = 0; m < atom->num_bond[i]; m++) {
+      const int partner = atom->bond_atom[i][m], type = atom->bond_type[i][m];
+      if (tag[i] > partner || type <= 0) continue;
+      if (type > nbondtypes)
+        fail_one(format("fix %s mortar: bond %d-%d of the data file has type %d; the fix has "
+                        "%d bond types (keyword bondtypes)", id, tag[i], partner, type,
+                        nbondtypes));
+      int j = atom->map(partner);
+      if (j < 0)
+        fail_one(format("fix %s mortar: the partner %d of the data-file bond of atom %d is not "
+                        "within the ghost cutoff; raise it with 'communicate single cutoff'",
+                        id, partner, tag[i]));
+      j = domain->closest_image(i, j);
+      const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1];
+      double *b = h->add_slot(i);
+      b[PARTNER] = static_cast<double>(partner);
+      b[TYPE] = static_cast<double>(type);
+      b[R0] = sqrt(dx * dx + dy * dy);
+      b[US] = 0.0;    // constants: refresh_springs
+      adopted++;
+    }
+    atom->num_bond[i] = 0;
+  }
+  MPI_Allreduce(&adopted, &adopted_all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+  atom->nbonds = 0;
+  message(format("fix %s mortar: %lld bonds of the data file are mortar bonds now", id,
+                 static_cast<long long>(adopted_all)));
+}
 
 void FixMortar::create_bonds()
 {

@@ -115,9 +115,9 @@ class Scene:
         self.disc = disc
 
 
-def _atoms_lines(scene, engine):
+def _atoms_lines(scene, engine, create=True):
     out = []
-    for a in scene.atoms:
+    for a in scene.atoms if create else ():
         out.append(f"create_atoms {a['type']} single {a['x']!r} {a['y']!r} 0.0 units box")
     for a in scene.atoms:
         w = a.get("wz", 0.0)
@@ -132,18 +132,24 @@ def _groups(scene):
 
 
 def lammps_deck(scene, run_text, dump_every=None, dump_cols="id x y vx vy omegaz fx fy tqz",
-                thermo_text=""):
+                thermo_text="", data_file=None):
+    """LAMMPS deck of the scene; with data_file the atoms and bonds come
+    from that data file (read_data) instead of create_atoms/create_bonds."""
     lo, hi = scene.box
     c = scene.contact
     # LAMMPS: bond_style mortar requires newton_bond on
     newton = "on" if scene.coeffs else scene.newton
     lines = [f"units {scene.units}", "dimension 2", "atom_style hybrid sphere bond",
              "atom_modify map array", f"boundary {scene.boundary}", f"newton {newton}",
-             "comm_modify vel yes",
-             f"region box block {lo[0]!r} {hi[0]!r} {lo[1]!r} {hi[1]!r} -0.5 0.5 units box",
-             f"create_box {scene.ntypes} box bond/types {max(1, len(scene.coeffs))} "
-             f"extra/bond/per/atom 8 extra/special/per/atom 12",
-             _atoms_lines(scene, "lammps"), _groups(scene)]
+             "comm_modify vel yes"]
+    if data_file:
+        lines += [f"read_data {data_file} extra/special/per/atom 12",
+                  _atoms_lines(scene, "lammps", create=False), _groups(scene)]
+    else:
+        lines += [f"region box block {lo[0]!r} {hi[0]!r} {lo[1]!r} {hi[1]!r} -0.5 0.5 units box",
+                  f"create_box {scene.ntypes} box bond/types {max(1, len(scene.coeffs))} "
+                  f"extra/bond/per/atom 8 extra/special/per/atom 12",
+                  _atoms_lines(scene, "lammps"), _groups(scene)]
     if c is not None:
         lines.append(f"pair_style gran/hooke/history {c['kn']!r} {c['kt']!r} {c['gn']!r} "
                      f"{c['gt'] if c['gt'] > 0 else 0.0!r} {c['mu']!r} {1 if c['gt'] > 0 else 0}")
@@ -156,7 +162,7 @@ def lammps_deck(scene, run_text, dump_every=None, dump_cols="id x y vx vy omegaz
         for t, text in sorted(scene.coeffs.items()):
             lines.append(f"bond_coeff {t} {text}")
         lines.append("special_bonds lj/coul 0 1 1")
-        for (g1, g2, t, rmin, rmax) in scene.bonds:
+        for (g1, g2, t, rmin, rmax) in ([] if data_file else scene.bonds):
             lines.append(f"create_bonds many {g1} {g2} {t} {rmin!r} {rmax!r}")
         lines.append("special_bonds lj/coul 1 1 1")
         lines.append(f"fix m all mortar {scene.mortar_fix}")
@@ -179,7 +185,10 @@ def lammps_deck(scene, run_text, dump_every=None, dump_cols="id x y vx vy omegaz
 
 
 def liggghts_deck(scene, run_text, dump_every=None, dump_cols="id x y vx vy omegaz fx fy tqz",
-                  thermo_text=""):
+                  thermo_text="", data_file=None):
+    """LIGGGHTS deck of the scene; with data_file the atoms and bonds come
+    from that (LAMMPS hybrid sphere bond) data file, read as atom_style
+    hybrid sphere molecular, and fix mortar takes the bonds over."""
     lo, hi = scene.box
     c = scene.contact
     n = scene.ntypes
@@ -188,11 +197,16 @@ def liggghts_deck(scene, run_text, dump_every=None, dump_cols="id x y vx vy omeg
         return " ".join([repr(float(value))] * (n * n))
 
     # LIGGGHTS: pair gran with history requires newton pair off
-    lines = [f"units {scene.units}", "dimension 2", "atom_style sphere",
+    style = "hybrid sphere molecular" if data_file else "sphere"
+    lines = [f"units {scene.units}", "dimension 2", f"atom_style {style}",
              "atom_modify map array", f"boundary {scene.boundary}", "newton off",
-             "communicate single vel yes",
-             f"region box block {lo[0]!r} {hi[0]!r} {lo[1]!r} {hi[1]!r} -0.5 0.5 units box",
-             f"create_box {n} box", _atoms_lines(scene, "liggghts"), _groups(scene)]
+             "communicate single vel yes"]
+    if data_file:
+        lines += [f"read_data {data_file}", "special_bonds lj 1 1 1",
+                  _atoms_lines(scene, "liggghts", create=False), _groups(scene)]
+    else:
+        lines += [f"region box block {lo[0]!r} {hi[0]!r} {lo[1]!r} {hi[1]!r} -0.5 0.5 units box",
+                  f"create_box {n} box", _atoms_lines(scene, "liggghts"), _groups(scene)]
     cc = c if c is not None else dict(kn=0.0, kt=0.0, gn=0.0, gt=0.0, mu=0.0)
     lines += [f"fix p1 all property/global kn peratomtypepair {n} {matrix(cc['kn'])}",
               f"fix p2 all property/global kt peratomtypepair {n} {matrix(cc['kt'])}",
@@ -208,7 +222,7 @@ def liggghts_deck(scene, run_text, dump_every=None, dump_cols="id x y vx vy omeg
         lines.append(f"fix m all mortar bondtypes {max(scene.coeffs)} {scene.mortar_fix}")
         for t, text in sorted(scene.coeffs.items()):
             lines.append(f"fix_modify m bond_coeff {t} {text}")
-        for (g1, g2, t, rmin, rmax) in scene.bonds:
+        for (g1, g2, t, rmin, rmax) in ([] if data_file else scene.bonds):
             lines.append(f"fix_modify m create_bonds many {g1} {g2} {t} {rmin!r} {rmax!r}")
     lines.append("fix nve all nve/sphere")
     lines.append("fix e2d all enforce2d")

@@ -41,12 +41,16 @@ CASES = {
 }
 
 
-def run_pair_of_engines(tmp_path, scene, nsteps, np_=1):
+def run_pair_of_engines(tmp_path, scene, nsteps, np_=1, files=None):
+    """Both engines on the scene; with `files` ({name: text} holding one
+    data file) both read their atoms and bonds from it."""
     dump_cols = "id x y vx vy omegaz fx fy tqz"
+    data_file = next(iter(files)) if files else None
     out = {}
     for eng, writer in (("lammps", lg.lammps_deck), ("liggghts", lg.liggghts_deck)):
         r = lg.run(eng, writer(scene, f"run {nsteps}", dump_every=100, dump_cols=dump_cols,
-                               thermo_text=THERMO), tmp_path / eng, np_=np_)
+                               thermo_text=THERMO, data_file=data_file), tmp_path / eng,
+                   np_=np_, files=files)
         out[eng] = dict(run=r, frames=lg.dump_frames(tmp_path / eng / "atoms.dump"),
                         breaks=lg.parse_breaklog(tmp_path / eng / "breaks.log"))
     return out
@@ -91,3 +95,28 @@ def test_same_as_lammps_two_ranks(tmp_path):
     out = run_pair_of_engines(tmp_path, scene, 2000, np_=2)
     check_same(out)
     assert "2 by 1 by 1 MPI processor grid" in out["liggghts"]["run"].log
+
+
+def data_file_of(scene, cutoff):
+    """The scene as a LAMMPS data file (hybrid sphere bond) with the bonds
+    that create_bonds would make (pairs closer than cutoff)."""
+    pos = np.array([(a["x"], a["y"]) for a in scene.atoms])
+    pairs = lg.mt.neighbour_bonds(pos, cutoff)
+    (xlo, ylo), (xhi, yhi) = scene.box
+    atoms = [(a["id"], a["type"], a["x"], a["y"], a["r"], a["m"]) for a in scene.atoms]
+    bonds = [(k + 1, 1, i + 1, j + 1) for k, (i, j) in enumerate(pairs)]
+    return lg.mt.data_text(atoms, bonds, box=((xlo, xhi), (ylo, yhi), (-0.5, 0.5))), len(bonds)
+
+
+@pytest.mark.parametrize("np_", [1, 2])
+def test_bonds_from_a_data_file_as_in_lammps(tmp_path, np_):
+    """liggghts-mortar reads the bonds of a LAMMPS data file (atom_style
+    hybrid sphere molecular; fix mortar takes them over at setup) and runs
+    as lmp-mortar does with the same file."""
+    radius, coeff = CASES["bonds-only-vp-damped"]
+    scene = patch(radius, coeff, nx=10, ny=6)
+    text, nbonds = data_file_of(scene, 1.05)
+    out = run_pair_of_engines(tmp_path, scene, 2000, np_=np_, files={"patch.data": text})
+    check_same(out)
+    assert out["liggghts"]["run"].blocks[0][0, 1] == nbonds
+    assert f"{nbonds} bonds of the data file are mortar bonds now" in out["liggghts"]["run"].log
