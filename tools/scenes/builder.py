@@ -180,7 +180,7 @@ def data_text(a: Assembly, command=""):
     out.append("")
     out.append("# atom types: " + "; ".join(f"{k} {v}" for k, v in sc.ATOM_TYPE_NAMES.items()))
     out.append("# bond types: " + "; ".join(f"{k} {v}" for k, v in sc.BOND_TYPE_NAMES.items()))
-    out.append("# " + json.dumps(a.stats, sort_keys=True))
+    out += stats_comment_lines(a.stats)
     out.append("")
     out.append("Atoms # hybrid")
     out.append("")
@@ -198,16 +198,43 @@ def data_text(a: Assembly, command=""):
     return "\n".join(out)
 
 
+# LIGGGHTS 3.8's read_data reads header lines of at most 256 characters:
+# the statistics go into comment lines short enough for both engines.
+STATS_LINE_WIDTH = 100
+
+
+def stats_comment_lines(stats: dict) -> list[str]:
+    """The statistics as JSON in '# ' comment lines of at most
+    STATS_LINE_WIDTH characters, split between items."""
+    items = [json.dumps({k: v})[1:-1] for k, v in sorted(stats.items())]
+    lines, current = [], "{"
+    for n, item in enumerate(items):
+        piece = item + ("}" if n == len(items) - 1 else ",")
+        if len(current) > 1 and len(current) + 1 + len(piece) > STATS_LINE_WIDTH - 2:
+            lines.append(current)
+            current = " " + piece
+        else:
+            current += ("" if current == "{" else " ") + piece
+    lines.append(current)
+    return ["# " + line for line in lines]
+
+
 def read_stats(path) -> dict:
     """The statistics the builder writes into the header of a data file
-    (the '# {...}' JSON comment line of data_text), read with
-    mortar_analysis.datafile (the one reader of data files)."""
+    (the JSON of stats_comment_lines, over one or more '# ' comment lines),
+    read with mortar_analysis.datafile (the one reader of data files)."""
     from mortar_analysis.datafile import read_layout
     layout = read_layout(path)
+    text, inside = "", False
     for line in layout.comments:
-        if line.startswith("# {"):
-            return json.loads(line[2:])
-    raise ValueError(f"{path}: no scene statistics line (not written by tools/scenes)")
+        body = line[2:] if line.startswith("# ") else line[1:]
+        if body.startswith("{"):
+            inside = True
+        if inside:
+            text += body
+            if body.rstrip().endswith("}"):
+                return json.loads(text)
+    raise ValueError(f"{path}: no scene statistics lines (not written by tools/scenes)")
 
 
 def vars_text(a: Assembly, data_name=""):
