@@ -147,3 +147,31 @@ def test_frictionless_contacts_agree_to_roundoff(tmp_path):
         (rel_engines, rel_ranks)
     assert [(x["step"], x["id1"], x["id2"]) for x in lmp1["breaks"][:3]] == \
         [(x["step"], x["id1"], x["id2"]) for x in lig1["breaks"][:3]]
+
+
+def test_random_packing_as_in_lammps(tmp_path):
+    """The random-packing specimen (-var packing random: the tools/scenes data
+    file and the calibrated concrete of in.compression's random path) in
+    liggghts-mortar, whose fix mortar takes the data file's bonds over,
+    against lmp-mortar: the same bonds and time step, the elastic stage to
+    the contact-law difference (measured 5e-5), the stiffness to 1e-6, the
+    same first breaks (a step apart at most: the threshold is crossed at
+    round-off distance), the peak within 1 %."""
+    v = {"packing": "random", "sdir": str(lg.ROOT / "inputs" / "compression")}
+    lmp = run_deck("lammps", tmp_path / "lmp", variables=v)
+    lig = run_deck("liggghts", tmp_path / "lig", variables=v)
+    assert "1007 bonds of the data file are mortar bonds now" in lig["run"].log
+    dt = [float(re.search(r"^bonds: .*dt = (\S+) s", r["run"].log, re.M).group(1))
+          for r in (lmp, lig)]
+    assert abs(dt[1] - dt[0]) < 1e-12 * dt[0]
+    a, b = prebreak(lmp["ss"], lig["ss"])
+    assert len(a) > 100
+    assert (np.abs(a[:, 1] - b[:, 1]) / np.abs(a[:, 1])).max() < 2e-4
+    E_lmp, E_lig = stiffness(lmp["ss"]), stiffness(lig["ss"])
+    assert abs(E_lig - E_lmp) < 1e-6 * E_lmp, (E_lig, E_lmp)
+    first_a = [(x["id1"], x["id2"], x["mode"]) for x in lmp["breaks"][:3]]
+    first_b = [(x["id1"], x["id2"], x["mode"]) for x in lig["breaks"][:3]]
+    assert first_a == first_b
+    assert all(abs(x["step"] - y["step"]) <= 1 for x, y in zip(lmp["breaks"][:3], lig["breaks"][:3]))
+    a, b = align(lmp["ss"], lig["ss"])
+    assert abs(b[:, 1].max() - a[:, 1].max()) < 0.01 * a[:, 1].max()
