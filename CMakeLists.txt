@@ -2,6 +2,7 @@ cmake_minimum_required(VERSION 3.16)
 project(mortar LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 14)    # 14: brace-initialised structs with default member values
+# (17 when the LAMMPS version needs it, below)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -16,6 +17,42 @@ find_library(LAMMPS_LIBRARY NAMES lammps REQUIRED)
 if(NOT EXISTS "${LAMMPS_SOURCE_DIR}/src/fmt/format.h" OR NOT EXISTS "${LAMMPS_SOURCE_DIR}/src/lammps.h")
   message(FATAL_ERROR "LAMMPS_SOURCE_DIR=${LAMMPS_SOURCE_DIR} has no src/lammps.h and src/fmt/; "
                       "run tools/install-deps.sh or pass -DLAMMPS_SOURCE_DIR=<tree matching ${LAMMPS_LIBRARY}>")
+endif()
+
+# The headers must be the library's LAMMPS version: the version string in
+# src/version.h against the one compiled into the library.  The version as
+# YYYYMMDD is MORTAR_LAMMPS_VERSION, on which lammps_compat.h keys its shims.
+file(STRINGS "${LAMMPS_SOURCE_DIR}/src/version.h" _mortar_hdr_version REGEX "^#define LAMMPS_VERSION ")
+string(REGEX REPLACE "^#define LAMMPS_VERSION \"([^\"]*)\".*" "\\1" _mortar_hdr_version "${_mortar_hdr_version}")
+get_filename_component(_mortar_lib_real "${LAMMPS_LIBRARY}" REALPATH)
+file(STRINGS "${_mortar_lib_real}" _mortar_lib_version
+     REGEX "^[0-9]?[0-9] (Jan|Feb|Mar|Apr|May|Jun|Jul|Aug|Sep|Oct|Nov|Dec) 20[0-9][0-9]$")
+list(REMOVE_DUPLICATES _mortar_lib_version)
+if(NOT _mortar_lib_version)
+  message(FATAL_ERROR "no LAMMPS version string found in ${_mortar_lib_real}: is it liblammps?")
+endif()
+list(LENGTH _mortar_lib_version _n)
+if(_n GREATER 1)
+  message(FATAL_ERROR "${_mortar_lib_real} carries several LAMMPS version strings (${_mortar_lib_version}); "
+                      "cannot check the headers against it")
+endif()
+if(NOT _mortar_hdr_version STREQUAL _mortar_lib_version)
+  message(FATAL_ERROR "LAMMPS version mismatch: headers ${LAMMPS_SOURCE_DIR}/src are '${_mortar_hdr_version}', "
+                      "the library ${_mortar_lib_real} is '${_mortar_lib_version}'. Run tools/install-deps.sh "
+                      "(it fetches the source of the installed version) or pass -DLAMMPS_SOURCE_DIR=<matching tree>")
+endif()
+string(REGEX MATCH "^([0-9]+) ([A-Za-z]+) ([0-9]+)$" _m "${_mortar_hdr_version}")
+set(_day "${CMAKE_MATCH_1}")
+set(_year "${CMAKE_MATCH_3}")
+set(_months Jan Feb Mar Apr May Jun Jul Aug Sep Oct Nov Dec)
+list(FIND _months "${CMAKE_MATCH_2}" _month)
+math(EXPR MORTAR_LAMMPS_VERSION "${_year} * 10000 + (${_month} + 1) * 100 + ${_day}")
+message(STATUS "mortar: LAMMPS ${_mortar_hdr_version} (${MORTAR_LAMMPS_VERSION}), library ${_mortar_lib_real}")
+# LAMMPS headers from the 2023 feature releases on use C++17 (its CMake
+# build sets CMAKE_CXX_STANDARD 17); the older ones build with C++14.
+set(MORTAR_LAMMPS_CXX17_FROM 20250204)
+if(MORTAR_LAMMPS_VERSION GREATER_EQUAL MORTAR_LAMMPS_CXX17_FROM)
+  set(CMAKE_CXX_STANDARD 17)
 endif()
 
 # Engine-independent force law (header only).
@@ -35,7 +72,7 @@ add_library(mortar SHARED
   src_extension/lammps/fix_mortar_bonds.cpp
   src_extension/lammps/mortar_register.cpp)
 target_include_directories(mortar PUBLIC ${LAMMPS_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/src_extension/lammps)
-target_compile_definitions(mortar PUBLIC LAMMPS_SMALLBIG)
+target_compile_definitions(mortar PUBLIC LAMMPS_SMALLBIG MORTAR_LAMMPS_VERSION=${MORTAR_LAMMPS_VERSION})
 target_link_libraries(mortar PUBLIC mortar_law mortar_shared ${LAMMPS_LIBRARY} MPI::MPI_CXX)
 # -fno-math-errno: sqrt need not set errno, so it stays one instruction.
 # -fno-trapping-math: lets the compiler evaluate both sides of a select
