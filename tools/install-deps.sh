@@ -82,10 +82,22 @@ if [ ! -f "$marker" ]; then
   mkdir -p "$LAMMPS_SRC_ROOT"
   rm -rf "$tree"
   work="$(mktemp -d "$LAMMPS_SRC_ROOT/fetch.XXXXXX")"
-  (cd "$work" && apt-get source -q --download-only "lammps=$src_version") ||
-    die "apt-get source lammps=$src_version failed"
-  dsc="$(ls "$work"/lammps_*.dsc | head -1)"
-  dpkg-source --no-check -x "$dsc" "$tree" >/dev/null
+  chmod 755 "$work"    # apt's _apt user downloads into it
+  (cd "$work" && apt-get source -q --download-only "lammps=$src_version") || true
+  dsc="$(ls "$work"/lammps_*.dsc 2>/dev/null | head -1 || true)"
+  orig="$(ls "$work"/lammps_*.orig.tar.* 2>/dev/null | head -1 || true)"
+  if [ -n "$dsc" ]; then
+    dpkg-source --no-check -x "$dsc" "$tree" >/dev/null
+  elif [ -n "$orig" ]; then
+    # a mirror without the .dsc: the upstream tarball's src/ is all the
+    # build needs (Debian's patches of this version change no header)
+    echo "install-deps: no .dsc for lammps $src_version on the mirror; unpacking src/ of $(basename "$orig")"
+    mkdir -p "$tree"
+    tar -xf "$orig" -C "$tree" --strip-components=1 --wildcards '*/src/*'
+  else
+    rm -rf "$work"
+    die "apt-get source lammps=$src_version fetched nothing (see above)"
+  fi
   rm -rf "$work"
 fi
 [ -f "$marker" ] || die "LAMMPS headers not found at $marker"

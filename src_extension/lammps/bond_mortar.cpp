@@ -8,6 +8,7 @@
 #include "error.h"
 #include "fix_mortar.h"
 #include "force.h"
+#include "lammps_compat.h"
 #include "memory.h"
 #include "modify.h"
 #include "neighbor.h"
@@ -34,7 +35,7 @@ BondMortar::BondMortar(LAMMPS *lmp) :
 BondMortar::~BondMortar()
 {
   // Keep the latest history if the fix outlives this style.
-  if (fix && modify->find_fix_by_style("^mortar$") >= 0) sync_history();
+  if (fix && mortar_compat::find_fix_by_style(modify, "^mortar$") >= 0) sync_history();
   if (allocated) memory->destroy(setflag);
 }
 

@@ -9,6 +9,7 @@
 #include "domain.h"
 #include "error.h"
 #include "force.h"
+#include "lammps_compat.h"
 #include "memory.h"
 #include "modify.h"
 #include "output.h"
@@ -348,8 +349,8 @@ double FixMortar::critical_timestep()
       coordination[i] += 1.0;
       coordination[j] += 1.0;
     }
-  comm->reverse_comm_fix(this);
-  comm->forward_comm_fix(this);
+  mortar_compat::reverse_comm(comm, this);
+  mortar_compat::forward_comm(comm, this);
 
   const BondMortar *bond = static_cast<BondMortar *>(force->bond);
   double **x = atom->x;

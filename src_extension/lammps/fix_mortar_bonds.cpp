@@ -8,6 +8,7 @@
 #include "error.h"
 #include "fix_mortar.h"
 #include "force.h"
+#include "lammps_compat.h"
 #include "memory.h"
 #include "modify.h"
 #include "update.h"
@@ -61,7 +62,7 @@ void FixMortarBonds::fill_rows()
   if (!force->bond || strcmp(force->bond_style, "mortar") != 0)
     error->all(FLERR, "fix {} needs bond_style mortar", id);
   const BondMortar *bond = static_cast<BondMortar *>(force->bond);
-  const int ifix = modify->find_fix_by_style("^mortar$");
+  const int ifix = mortar_compat::find_fix_by_style(modify, "^mortar$");
   if (ifix < 0) error->all(FLERR, "fix {} needs fix mortar", id);
   FixMortar *history = static_cast<FixMortar *>(modify->fix[ifix]);
   history->sync_history();
