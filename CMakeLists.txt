@@ -48,11 +48,12 @@ set(_months Jan Feb Mar Apr May Jun Jul Aug Sep Oct Nov Dec)
 list(FIND _months "${CMAKE_MATCH_2}" _month)
 math(EXPR MORTAR_LAMMPS_VERSION "${_year} * 10000 + (${_month} + 1) * 100 + ${_day}")
 message(STATUS "mortar: LAMMPS ${_mortar_hdr_version} (${MORTAR_LAMMPS_VERSION}), library ${_mortar_lib_real}")
-# LAMMPS headers from the 2023 feature releases on use C++17 (its CMake
-# build sets CMAKE_CXX_STANDARD 17); the older ones build with C++14.
-set(MORTAR_LAMMPS_CXX17_FROM 20250204)
-if(MORTAR_LAMMPS_VERSION GREATER_EQUAL MORTAR_LAMMPS_CXX17_FROM)
+# LAMMPS from 2023 on stops in lmptype.h unless it is compiled as C++17
+# ("#if __cplusplus < 201703L #error ..."); older ones build with C++14.
+file(STRINGS "${LAMMPS_SOURCE_DIR}/src/lmptype.h" _mortar_cxx17 REGEX "__cplusplus < 201703L")
+if(_mortar_cxx17)
   set(CMAKE_CXX_STANDARD 17)
+  message(STATUS "mortar: C++17 (the LAMMPS ${_mortar_hdr_version} headers require it)")
 endif()
 
 # Engine-independent force law (header only).
