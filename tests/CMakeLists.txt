@@ -21,7 +21,7 @@ foreach(test_file ${MORTAR_PYTESTS})
   add_test(NAME ${test_group}.${test_name}
            COMMAND ${MORTAR_PYTHON} -m pytest -q -p no:cacheprovider ${test_file})
   set_tests_properties(${test_group}.${test_name} PROPERTIES
-    ENVIRONMENT "MORTAR_LMP=$<TARGET_FILE:lmp-mortar>;MORTAR_LIB=$<TARGET_FILE:mortar>;MORTAR_ROOT=${PROJECT_SOURCE_DIR};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;OMP_NUM_THREADS=1"
+    ENVIRONMENT "MORTAR_LMP=$<TARGET_FILE:lmp-mortar>;MORTAR_LIB=$<TARGET_FILE:mortar>;MORTAR_ROOT=${PROJECT_SOURCE_DIR};MORTAR_LAMMPS_VERSION=${MORTAR_LAMMPS_VERSION};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;OMP_NUM_THREADS=1"
     TIMEOUT 600)
 endforeach()
 
@@ -33,7 +33,7 @@ if(TARGET liggghts-mortar)
     add_test(NAME liggghts.${test_name}
              COMMAND ${MORTAR_PYTHON} -m pytest -q -p no:cacheprovider ${test_file})
     set_tests_properties(liggghts.${test_name} PROPERTIES
-      ENVIRONMENT "MORTAR_LIGGGHTS=$<TARGET_FILE:liggghts-mortar>;MORTAR_LMP=$<TARGET_FILE:lmp-mortar>;MORTAR_ROOT=${PROJECT_SOURCE_DIR};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;OMP_NUM_THREADS=1"
+      ENVIRONMENT "MORTAR_LIGGGHTS=$<TARGET_FILE:liggghts-mortar>;MORTAR_LMP=$<TARGET_FILE:lmp-mortar>;MORTAR_ROOT=${PROJECT_SOURCE_DIR};MORTAR_LAMMPS_VERSION=${MORTAR_LAMMPS_VERSION};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;OMP_NUM_THREADS=1"
       TIMEOUT 900)
   endforeach()
 endif()

@@ -10,6 +10,7 @@ Environment (set by tests/CMakeLists.txt, defaults for a manual run):
   MORTAR_LMP   path of lmp-mortar      (default <root>/build/lmp-mortar)
   MORTAR_LIB   path of libmortar.so    (default <root>/build/libmortar.so)
   MORTAR_ROOT  repository root         (default: two levels above this file)
+  MORTAR_LAMMPS_VERSION  YYYYMMDD of the LAMMPS built against (default: from `lmp-mortar -h`)
 """
 import math
 import os
@@ -23,12 +24,39 @@ ROOT = Path(os.environ.get("MORTAR_ROOT", Path(__file__).resolve().parents[2]))
 LMP = Path(os.environ.get("MORTAR_LMP", ROOT / "build" / "lmp-mortar"))
 LIB = Path(os.environ.get("MORTAR_LIB", ROOT / "build" / "libmortar.so"))
 
+MONTHS = "Jan Feb Mar Apr May Jun Jul Aug Sep Oct Nov Dec".split()
+
+
+def version_number(text):
+    """'29 Sep 2021' -> 20210929 (LAMMPS's version string as a number)."""
+    d, m, y = text.split()[:3]
+    return int(y) * 10000 + (MONTHS.index(m[:3]) + 1) * 100 + int(d)
+
+
+def _lammps_version():
+    if os.environ.get("MORTAR_LAMMPS_VERSION"):
+        return int(os.environ["MORTAR_LAMMPS_VERSION"])
+    out = subprocess.run([str(LMP), "-h"], capture_output=True, text=True, env={**os.environ, **MPI_ENV}).stdout
+    m = re.search(r"Simulator - (\d{1,2} [A-Z][a-z]{2} \d{4})", out)
+    if not m:
+        raise RuntimeError(f"cannot tell the LAMMPS version of {LMP}: set MORTAR_LAMMPS_VERSION")
+    return version_number(m.group(1))
+
+
 MPI_ENV = {
     "OMPI_ALLOW_RUN_AS_ROOT": "1",
     "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1",
     "OMPI_MCA_rmaps_base_oversubscribe": "1",
     "OMP_NUM_THREADS": "1",
 }
+
+
+# LAMMPS version (YYYYMMDD) of lmp-mortar, and the deck syntax that differs
+# between the two supported versions (29Sep2021, Debian 12; 4Feb2025, Debian 13).
+LAMMPS_VERSION = _lammps_version()
+# compute reduce of local data: 4Feb2025 needs 'inputs local' (default
+# peratom), 29Sep2021 has no such keyword and takes local data as it is
+REDUCE_LOCAL = " inputs local" if LAMMPS_VERSION > 20210929 else ""
 
 
 class LammpsError(RuntimeError):
@@ -305,6 +333,15 @@ def write_data(path, *args, **kwargs):
     Path(path).write_text(data_text(*args, **kwargs))
 
 
+def num(x):
+    """A number as LAMMPS reads it back exactly: repr of the Python float
+    (numpy 2 prints a numpy scalar as 'np.float64(...)'); subnormal values
+    (|x| < 2.2e-308, e.g. the tail of a Gaussian pulse) become 0, because
+    LAMMPS 4Feb2025 rejects them as out of range (29Sep2021 read them)."""
+    x = float(x)
+    return "0.0" if x != 0.0 and abs(x) < 2.2250738585072014e-308 else repr(x)
+
+
 def data_text(atoms, bonds=(), box=((-10, 10), (-10, 10), (-0.5, 0.5)), velocities=None,
               atom_types=1, bond_types=1, extra_bonds_per_atom=0):
     """Text of a data file for atom_style hybrid sphere bond.
@@ -323,14 +360,14 @@ def data_text(atoms, bonds=(), box=((-10, 10), (-10, 10), (-0.5, 0.5)), velociti
         out.append(f"{extra_bonds_per_atom} extra bond per atom")
     out.append("")
     for (lo, hi), ax in zip(box, "xyz"):
-        out.append(f"{lo!r} {hi!r} {ax}lo {ax}hi")
+        out.append(f"{num(lo)} {num(hi)} {ax}lo {ax}hi")
     out += ["", "Atoms # hybrid", ""]
     for (aid, typ, x, y, rad, mass) in atoms:
-        out.append(f"{aid} {typ} {x!r} {y!r} 0.0 {2.0 * rad!r} {sphere_density(mass, rad)!r} 1")
+        out.append(f"{aid} {typ} {num(x)} {num(y)} 0.0 {num(2.0 * rad)} {num(sphere_density(mass, rad))} 1")
     if velocities:
         out += ["", "Velocities", ""]
         for aid, (vx, vy, wz) in sorted(velocities.items()):
-            out.append(f"{aid} {vx!r} {vy!r} 0.0 0.0 0.0 {wz!r}")
+            out.append(f"{aid} {num(vx)} {num(vy)} 0.0 0.0 0.0 {num(wz)}")
     if bonds:
         out += ["", "Bonds", ""]
         for (bid, typ, i, j) in bonds:

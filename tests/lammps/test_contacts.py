@@ -123,7 +123,7 @@ variable        vvy equal 0.8*v_sv
 fix             mv2 a2 move variable v_ddx v_ddy NULL v_vvx v_vvy NULL
 fix             2 all enforce2d
 compute         bl all bond/local engpot force dist
-compute         bls all reduce sum c_bl[1] c_bl[2] c_bl[3]
+compute         bls all reduce sum c_bl[1] c_bl[2] c_bl[3]""" + mt.REDUCE_LOCAL + """
 variable        fx2 equal fx[2]
 variable        fy2 equal fy[2]
 variable        fx1 equal fx[1]

@@ -121,7 +121,7 @@ fix             1 all nve/sphere disc
 fix             2 all enforce2d
 compute         pa all property/atom tqz
 variable        dx equal x[2]-x[1]
-variable        tq1 equal c_pa[1]
+variable        tq1 equal C_pa[1]
 timestep        {dt}
 thermo          1
 thermo_style    custom step v_dx v_tq1

@@ -61,7 +61,7 @@ fix             2 all enforce2d
 
 def run_section(dt, every, n):
     return f"""
-timestep        {dt!r}
+timestep        {float(dt)!r}
 thermo          {every}
 {ENERGY_THERMO}
 thermo_modify   norm no format float %.17g
@@ -199,7 +199,7 @@ compute         p all reduce sum v_px v_py
 variable        vyp equal vy[{pid}]""")
     dtc = mt.run_lammps(deck + run_section(1e-9, 1, 0), wd / "dtc", files=files).col("f_m[5]")[0]
     deck += f"""
-timestep        {0.3 * dtc!r}
+timestep        {float(0.3 * dtc)!r}
 thermo          20
 thermo_style    custom step ke c_erot ebond v_etot f_m[1] f_m[2] f_m[3] f_m[4] c_p[1] c_p[2] v_vyp
 thermo_modify   norm no format float %.17g

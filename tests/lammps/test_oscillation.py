@@ -32,8 +32,8 @@ fix             2 all enforce2d
 compute         pa all property/atom tqz omegaz
 variable        dx equal x[2]-x[1]
 variable        dy equal y[2]-y[1]
-variable        tq1 equal c_pa[1][1]
-variable        w1 equal c_pa[1][2]
+variable        tq1 equal C_pa[1][1]
+variable        w1 equal C_pa[1][2]
 timestep        {dt}
 thermo          {every}
 thermo_style    custom step v_dx v_dy v_tq1 v_w1 ke ebond f_m[1] f_m[5]

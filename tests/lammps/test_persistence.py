@@ -290,7 +290,7 @@ def test_setup_does_not_advance_history(wd):
 fix             1 all nve/sphere disc
 fix             2 all enforce2d
 compute         pa all property/atom tqz
-variable        tq1 equal c_pa[1]
+variable        tq1 equal C_pa[1]
 variable        fy2 equal fy[2]
 timestep        0.01
 thermo_style    custom step v_tq1 v_fy2 ebond

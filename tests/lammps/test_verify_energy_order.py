@@ -51,7 +51,7 @@ fix             m all mortar
 fix             1 all nve/sphere disc
 fix             2 all enforce2d
 """ + vl.ENERGY_COMPUTES + """
-timestep        {dt!r}
+timestep        {float(dt)!r}
 thermo          {every}
 thermo_style    custom step ke c_erot ebond v_etot f_m[1] f_m[5]
 thermo_modify   norm no format float %.17g

@@ -75,8 +75,8 @@ def run_pulse(wd, kind, geometry, held, n=300, masses=None, tend=None):
     station_vars = []
     for name, i in zip("ab", ids):
         mi, mj = masses[i], masses[i + 1]
-        station_vars.append(f"variable        {name} equal ({mi!r}*{comp}[{i + 1}]+{mj!r}*{comp}[{i + 2}])"
-                            f"/{mi + mj!r}")
+        station_vars.append(f"variable        {name} equal ({float(mi)!r}*{comp}[{i + 1}]+{float(mj)!r}*{comp}[{i + 2}])"
+                            f"/{float(mi + mj)!r}")
     xs = [0.5 * (pos[i, 0] + pos[i + 1, 0]) for i in ids]
     tend = tend or (xs[1] - X0) / 0.5
     files = {"bar.data": mt.lattice_data(pos, 0.5, masses, bonds, box, velocities=vel)}

@@ -108,13 +108,13 @@ def test_simple_shear_boundary_force(wd, kn, ks):
     files = {"strip.data": mt.lattice_data(pos, R, 1.0, bonds, box)}
     deck = mt.header("p f p") + common(kn, ks, 0.7) + f"""
 velocity        top set {v} 0 0
-velocity        mobile ramp vx 0 {v} y 0 {H!r}
+velocity        mobile ramp vx 0 {v} y 0 {float(H)!r}
 fix             sb bottom setforce 0 0 0
 fix             st top setforce 0 0 0
 fix             1 all nve/sphere disc
 fix             2 all enforce2d
 variable        pxyv equal c_pv[4]*vol
-variable        FH equal f_st[1]*{H!r}
+variable        FH equal f_st[1]*{float(H)!r}
 variable        Fsum equal f_st[1]+f_sb[1]
 timestep        0.005
 thermo          100

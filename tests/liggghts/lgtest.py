@@ -117,12 +117,12 @@ class Scene:
 def _atoms_lines(scene, engine):
     out = []
     for a in scene.atoms:
-        out.append(f"create_atoms {a['type']} single {a['x']!r} {a['y']!r} 0.0 units box")
+        out.append(f"create_atoms {a['type']} single {float(a['x'])!r} {float(a['y'])!r} 0.0 units box")
     for a in scene.atoms:
         w = a.get("wz", 0.0)
-        rot = f"omega 0.0 0.0 {w!r}" if engine == "lammps" else f"omegaz {w!r}"
-        out.append(f"set atom {a['id']} diameter {2 * a['r']!r} mass {a['m']!r} "
-                   f"vx {a.get('vx', 0.0)!r} vy {a.get('vy', 0.0)!r} {rot}")
+        rot = f"omega 0.0 0.0 {float(w)!r}" if engine == "lammps" else f"omegaz {float(w)!r}"
+        out.append(f"set atom {a['id']} diameter {float(2 * a['r'])!r} mass {float(a['m'])!r} "
+                   f"vx {float(a.get('vx', 0.0))!r} vy {float(a.get('vy', 0.0))!r} {rot}")
     return "\n".join(out)
 
 
@@ -139,35 +139,35 @@ def lammps_deck(scene, run_text, dump_every=None, dump_cols="id x y vx vy omegaz
     lines = [f"units {scene.units}", "dimension 2", "atom_style hybrid sphere bond",
              "atom_modify map array", f"boundary {scene.boundary}", f"newton {newton}",
              "comm_modify vel yes",
-             f"region box block {lo[0]!r} {hi[0]!r} {lo[1]!r} {hi[1]!r} -0.5 0.5 units box",
+             f"region box block {float(lo[0])!r} {float(hi[0])!r} {float(lo[1])!r} {float(hi[1])!r} -0.5 0.5 units box",
              f"create_box {scene.ntypes} box bond/types {max(1, len(scene.coeffs))} "
              f"extra/bond/per/atom 8 extra/special/per/atom 12",
              _atoms_lines(scene, "lammps"), _groups(scene)]
     if c is not None:
-        lines.append(f"pair_style gran/hooke/history {c['kn']!r} {c['kt']!r} {c['gn']!r} "
-                     f"{c['gt'] if c['gt'] > 0 else 0.0!r} {c['mu']!r} {1 if c['gt'] > 0 else 0}")
+        lines.append(f"pair_style gran/hooke/history {float(c['kn'])!r} {float(c['kt'])!r} {float(c['gn'])!r} "
+                     f"{float(c['gt'] if c['gt'] > 0 else 0.0)!r} {float(c['mu'])!r} {1 if c['gt'] > 0 else 0}")
         lines.append("pair_coeff * *")
     else:
         lines.append("pair_style zero 1.0\npair_coeff * *")
-    lines.append(f"neighbor {scene.skin!r} bin\nneigh_modify delay 0 every 1 check yes")
+    lines.append(f"neighbor {float(scene.skin)!r} bin\nneigh_modify delay 0 every 1 check yes")
     if scene.coeffs:
         lines.append("bond_style mortar")
         for t, text in sorted(scene.coeffs.items()):
             lines.append(f"bond_coeff {t} {text}")
         lines.append("special_bonds lj/coul 0 1 1")
         for (g1, g2, t, rmin, rmax) in scene.bonds:
-            lines.append(f"create_bonds many {g1} {g2} {t} {rmin!r} {rmax!r}")
+            lines.append(f"create_bonds many {g1} {g2} {t} {float(rmin)!r} {float(rmax)!r}")
         lines.append("special_bonds lj/coul 1 1 1")
         lines.append(f"fix m all mortar {scene.mortar_fix}")
     lines.append("fix nve all nve/sphere" + (" disc" if scene.disc else ""))
     lines.append("fix e2d all enforce2d")
     if scene.gravity:
-        lines.append(f"fix grav all gravity {scene.gravity!r} vector 0 -1 0")
+        lines.append(f"fix grav all gravity {float(scene.gravity)!r} vector 0 -1 0")
     if scene.floor is not None and c is not None:
-        lines.append(f"fix floor all wall/gran hooke/history {c['kn']!r} {c['kt']!r} {c['gn']!r} "
-                     f"{c['gt'] if c['gt'] > 0 else 0.0!r} {c['mu']!r} "
-                     f"{1 if c['gt'] > 0 else 0} yplane {scene.floor!r} NULL")
-    lines.append(f"timestep {scene.dt!r}")
+        lines.append(f"fix floor all wall/gran hooke/history {float(c['kn'])!r} {float(c['kt'])!r} {float(c['gn'])!r} "
+                     f"{float(c['gt'] if c['gt'] > 0 else 0.0)!r} {float(c['mu'])!r} "
+                     f"{1 if c['gt'] > 0 else 0} yplane {float(scene.floor)!r} NULL")
+    lines.append(f"timestep {float(scene.dt)!r}")
     lines.append(scene.extra_lammps)
     if dump_every:
         lines.append(f"dump d all custom {dump_every} atoms.dump {dump_cols}")
@@ -190,7 +190,7 @@ def liggghts_deck(scene, run_text, dump_every=None, dump_cols="id x y vx vy omeg
     lines = [f"units {scene.units}", "dimension 2", "atom_style sphere",
              "atom_modify map array", f"boundary {scene.boundary}", "newton off",
              "communicate single vel yes",
-             f"region box block {lo[0]!r} {hi[0]!r} {lo[1]!r} {hi[1]!r} -0.5 0.5 units box",
+             f"region box block {float(lo[0])!r} {float(hi[0])!r} {float(lo[1])!r} {float(hi[1])!r} -0.5 0.5 units box",
              f"create_box {n} box", _atoms_lines(scene, "liggghts"), _groups(scene)]
     cc = c if c is not None else dict(kn=0.0, kt=0.0, gn=0.0, gt=0.0, mu=0.0)
     lines += [f"fix p1 all property/global kn peratomtypepair {n} {matrix(cc['kn'])}",
@@ -202,21 +202,21 @@ def liggghts_deck(scene, run_text, dump_every=None, dump_cols="id x y vx vy omeg
     tdamp = "" if cc["gt"] > 0 else " tangential_damping off"
     lines.append(f"pair_style gran model hooke/stiffness tangential history{tdamp}")
     lines.append("pair_coeff * *")
-    lines.append(f"neighbor {scene.skin!r} bin\nneigh_modify delay 0 every 1 check yes")
+    lines.append(f"neighbor {float(scene.skin)!r} bin\nneigh_modify delay 0 every 1 check yes")
     if scene.coeffs:
         lines.append(f"fix m all mortar bondtypes {max(scene.coeffs)} {scene.mortar_fix}")
         for t, text in sorted(scene.coeffs.items()):
             lines.append(f"fix_modify m bond_coeff {t} {text}")
         for (g1, g2, t, rmin, rmax) in scene.bonds:
-            lines.append(f"fix_modify m create_bonds many {g1} {g2} {t} {rmin!r} {rmax!r}")
+            lines.append(f"fix_modify m create_bonds many {g1} {g2} {t} {float(rmin)!r} {float(rmax)!r}")
     lines.append("fix nve all nve/sphere")
     lines.append("fix e2d all enforce2d")
     if scene.gravity:
-        lines.append(f"fix grav all gravity {scene.gravity!r} vector 0 -1 0")
+        lines.append(f"fix grav all gravity {float(scene.gravity)!r} vector 0 -1 0")
     if scene.floor is not None and c is not None:
         lines.append(f"fix floor all wall/gran model hooke/stiffness tangential history "
-                     f"primitive type 1 yplane {scene.floor!r}{tdamp}")
-    lines.append(f"timestep {scene.dt!r}")
+                     f"primitive type 1 yplane {float(scene.floor)!r}{tdamp}")
+    lines.append(f"timestep {float(scene.dt)!r}")
     lines.append(scene.extra_liggghts)
     if dump_every:
         ncol = len(dump_cols.split())

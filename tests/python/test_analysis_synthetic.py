@@ -330,10 +330,10 @@ def test_curve_peak(tmp_path):
     y = np.sin(np.pi * x) * (1 + x)          # peak inside, at a known row
     k = int(np.argmax(y))
     lines = ["LAMMPS (29 Sep 2021 - Update 2)", "Step v_e v_s f_m[2] ",
-             *[f"{i * 10} {x[i]!r} {y[i]!r} {i}" for i in range(11)],
+             *[f"{i * 10} {float(x[i])!r} {float(y[i])!r} {i}" for i in range(11)],
              "Loop time of 0.1 on 1 procs for 100 steps with 4 atoms", "",
              "WARNING: something", "Step v_e v_s f_m[2] ",
-             *[f"{i * 10} {x[i]!r} {y[i]!r} {i}" for i in range(10, 21)],
+             *[f"{i * 10} {float(x[i])!r} {float(y[i])!r} {i}" for i in range(10, 21)],
              "Loop time of 0.1 on 1 procs for 100 steps with 4 atoms"]
     log.write_text("\n".join(lines) + "\n")
     from mortar_analysis.commands.curve import make_curve

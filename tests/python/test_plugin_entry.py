@@ -50,7 +50,12 @@ def test_lammpsplugin_init_registers_bond_and_fixes():
 
     assert [(s, n) for s, n, *_ in seen] == [("bond", "mortar"), ("fix", "mortar"),
                                              ("fix", "MORTAR_BONDS")]
-    assert all(v == lmp.version() or v.startswith("29 Sep 2021") for _, _, v, *_ in seen)
+    # the version string is LAMMPS_VERSION of the headers built against, the
+    # running library's version number is lmp.version() (YYYYMMDD)
+    months = "Jan Feb Mar Apr May Jun Jul Aug Sep Oct Nov Dec".split()
+    for _, _, v, *_ in seen:
+        d, m, y = v.split()[:3]
+        assert int(y) * 10000 + (months.index(m) + 1) * 100 + int(d) == lmp.version(), v
     assert all(has_creator for *_, has_creator, _, _ in seen)
     assert all(handle == 1234 for *_, handle, _ in seen)
     lmp.close()

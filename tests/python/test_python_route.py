@@ -64,7 +64,7 @@ def test_normal_oscillation_in_python(lmp, tmp_path):
     lmp.commands_string(f"""
 fix             1 all nve/sphere disc
 fix             vec all vector 1 v_dx
-timestep        {dt!r}
+timestep        {float(dt)!r}
 run             {n}
 """)
     s = [lmp.extract_fix("vec", LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR, k) - 1.0 for k in range(n)]

@@ -40,8 +40,8 @@ def k_for_nu(nu):
 
 
 def measure(coef, small, np_, ft_target):
-    var = {k: repr(v) for k, v in coef.items()}
-    var["ft_c"] = repr(ft_target)
+    var = {k: repr(float(v)) for k, v in coef.items()}
+    var["ft_c"] = repr(float(ft_target))
     t0 = time.time()
     ten = run_test("tension", var, small=small, np_=np_)
     t1 = time.time()

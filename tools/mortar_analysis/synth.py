@@ -50,7 +50,7 @@ def write_data(path: str | Path, ids: np.ndarray, types: np.ndarray, pos: np.nda
         f.write(f"LAMMPS data file via write_data, version 29 Sep 2021, timestep = {timestep}\n\n")
         f.write(f"{n} atoms\n{ntypes} atom types\n{len(bonds)} bonds\n{nbtypes} bond types\n\n")
         for (a, b), ax in zip(box, "xyz"):
-            f.write(f"{a!r} {b!r} {ax}lo {ax}hi\n")
+            f.write(f"{float(a)!r} {float(b)!r} {ax}lo {ax}hi\n")
         f.write("\nAtoms # hybrid\n\n")
         arr = np.column_stack([ids[k], types[k], pos[k, 0], pos[k, 1], np.zeros(n),
                                2 * radius[k], dens[k], np.zeros(n)])
