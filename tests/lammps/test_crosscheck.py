@@ -114,7 +114,7 @@ fix             1 all nve/sphere disc
 fix             2 all enforce2d
 variable        dx equal x[2]-x[1]
 variable        vrel equal vx[2]-vx[1]
-timestep        {float(dt)!r}
+timestep        {dt!r}
 thermo          1
 thermo_style    custom step v_dx v_vrel
 thermo_modify   norm no format float %.17g

@@ -127,7 +127,11 @@ def test_stiffness_contrast_dt_from_mortar_alone(wd):
     assert warn and float(warn.group(1)) > 5, text[-2000:]
     msg = mt.error_message(text)
     print(msg)
-    m = re.search(r"non-finite force in bond (\d+)-(\d+) at step (\d+): x\1 = \(", msg or "")
+    # bond_style mortar stops at the first non-finite bond force (29Sep2021);
+    # LAMMPS 4Feb2025 may stop first, when the diverging discs leave the
+    # ghost shell and its bond topology build misses a partner
+    m = (re.search(r"non-finite force in bond (\d+)-(\d+) at step (\d+): x\1 = \(", msg or "")
+         or re.search(r"Bond atoms (\d+) (\d+) missing on proc \d+ at step (\d+)", msg or ""))
     assert m, msg
     assert int(m.group(3)) < 100
 

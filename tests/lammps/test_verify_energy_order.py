@@ -51,7 +51,7 @@ fix             m all mortar
 fix             1 all nve/sphere disc
 fix             2 all enforce2d
 """ + vl.ENERGY_COMPUTES + """
-timestep        {float(dt)!r}
+timestep        {dt!r}
 thermo          {every}
 thermo_style    custom step ke c_erot ebond v_etot f_m[1] f_m[5]
 thermo_modify   norm no format float %.17g
@@ -61,7 +61,7 @@ run             {n}
 
 def critical_dt(wd, files):
     run = mt.run_lammps(DECK.format(dt=1e-4, every=1, n=0), wd / "dtcrit", files=files)
-    return run.col("f_m[5]")[0]
+    return float(run.col("f_m[5]")[0])
 
 
 def test_energy_error_is_second_order(wd):
