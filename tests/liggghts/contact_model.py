@@ -29,8 +29,23 @@ Same normal law in both: Fn = kn delta - m_eff gn vn. They differ by design in
       listed within radsum + skin.
 With gt = 0, (2) vanishes; for a single collision (3) does not arise, and
 the laws differ only by (1), of relative size delta/(2R).
+
+LAMMPS 4Feb2025 (Debian 13) codes fix wall/gran hooke/history through its
+GranularModel ("classic" model: hooke, linear_history_classic,
+mass_velocity, GRANULAR/granular_model.cpp, gran_sub_mod_tangential.cpp),
+whose tangential spring is scaled by the contact radius a = sqrt(delta R)
+(contact_radius_flag = 1): Fs = -(kt a us + m gt vt), and a capped history is
+set back with kt alone: us = -(Fs_capped + m gt vt)/kt.  Its pair
+gran/hooke/history is the 29Sep2021 law.  MORTAR_LAMMPS_VERSION (YYYYMMDD,
+set by the test environment) selects the wall law; 0 or unset = 29Sep2021.
 """
+import os
+
 import numpy as np
+
+LAMMPS_VERSION = int(os.environ.get("MORTAR_LAMMPS_VERSION") or 0)
+# fix wall/gran hooke/history with the contact-radius scaled tangential spring
+WALL_CONTACT_RADIUS = LAMMPS_VERSION > 20210929
 
 
 def simulate(model, atoms, c, dt, nsteps, every=1, floor=None, gravity=0.0, skin=None):
@@ -85,12 +100,23 @@ def simulate(model, atoms, c, dt, nsteps, every=1, floor=None, gravity=0.0, skin
             f[:, 1] -= m * gravity
         return f, t
 
-    def tangential(key, meff, fn_total, vtr, en, update, kt, gt, mu):
+    def tangential(key, meff, fn_total, vtr, en, update, kt, gt, mu, a=None):
         sh = shear.get(key, np.zeros(2))
         if update:
             sh = sh + vtr * dt
         sh = sh - (sh @ en) * en          # rotate into the tangent plane
-        if model == "lammps":
+        if model == "lammps" and a is not None:
+            # LAMMPS 4Feb2025 wall: spring kt a, history reset with kt
+            fs = -(kt * a * sh) - meff * gt * vtr
+            fsm = np.hypot(*fs)
+            cap = mu * abs(fn_total)
+            if fsm > cap:
+                if np.hypot(*sh) != 0.0:
+                    fs = fs * (cap / fsm)
+                    sh = -(fs + meff * gt * vtr) / kt
+                else:
+                    fs = np.zeros(2)
+        elif model == "lammps":
             fs = -(kt * sh + meff * gt * vtr)
             fsm = np.hypot(*fs)
             cap = mu * abs(fn_total)
@@ -162,7 +188,8 @@ def simulate(model, atoms, c, dt, nsteps, every=1, floor=None, gravity=0.0, skin
         wr = ci * w[i] / r
         vtr = np.array([vt[0] + d[1] * wr, vt[1] - d[0] * wr])
         fn = c["kn"] * delta - meff * c["gn"] * vn
-        fs = tangential(("w", i), meff, fn, vtr, en, update, c["kt"], c["gt"], c["mu"])
+        a = np.sqrt(delta * R[i]) if (model == "lammps" and WALL_CONTACT_RADIUS) else None
+        fs = tangential(("w", i), meff, fn, vtr, en, update, c["kt"], c["gt"], c["mu"], a)
         f[i] += fn * en + fs
         t[i] -= ci * (en[0] * fs[1] - en[1] * fs[0])
 
