@@ -105,6 +105,11 @@ target_link_libraries(lmp-mortar PRIVATE mortar)
 set_target_properties(lmp-mortar PROPERTIES BUILD_RPATH "${CMAKE_CURRENT_BINARY_DIR}")
 
 include(GNUInstallDirs)
+# cmake --install: lmp-mortar (and liggghts-mortar) in <prefix>/bin,
+# libmortar.so in <prefix>/lib; lmp-mortar finds libmortar through its
+# RPATH, python3-lammps users load it by name (ctypes.CDLL("libmortar.so")
+# once ldconfig knows <prefix>/lib, as /usr/local/lib on Debian).
+set_target_properties(lmp-mortar PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS mortar lmp-mortar)
 
 # LIGGGHTS adapter (Debian's liggghts + libliggghts-dev), built when present.

@@ -14,6 +14,7 @@ stresses of stress_strain.txt.
 from __future__ import annotations
 
 import glob
+import os
 import re
 import sys
 import tempfile
@@ -22,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = Path(os.environ.get("MORTAR_ROOT") or Path(__file__).resolve().parents[2])   # the checkout
 sys.path.insert(0, str(ROOT / "tests" / "lammps"))
 import mortar_testlib as mt  # noqa: E402  (run_lammps, dump and log parsers)
 
