@@ -22,8 +22,53 @@ def run_deck(name, workdir, np_=2, timeout=600, deck=None, **variables):
     var = dict(small=1, sdir=INPUTS / name)
     var.update(variables)
     text = (INPUTS / name / f"in.{deck}").read_text()
-    return mt.run_lammps(text, workdir, np_=np_, variables=var, timeout=timeout,
-                         name=f"in.{deck}")
+    run = mt.run_lammps(text, workdir, np_=np_, variables=var, timeout=timeout,
+                        name=f"in.{deck}")
+    check_native_outputs(workdir)
+    return run
+
+
+def check_native_outputs(workdir):
+    """Every deck writes atom dumps with x y z (z = 0) and start.data, the
+    state at the start: MDAnalysis reads both natively (LAMMPSDUMP, DATA),
+    as OVITO does.  Checked: z is 0 in every dump; MDAnalysis reads all dump
+    frames with the dump's x, y (float32); its DATA parser reads start.data
+    with as many atoms and bonds as its header and the first dump's ids."""
+    import warnings
+
+    import MDAnalysis as mda
+
+    workdir = Path(workdir)
+    dumps = dump_files(workdir)
+    assert dumps, f"no atoms.*.dump in {workdir}"
+    frames = [mt.parse_dump(d)[0] for d in dumps]
+    for d, fr in zip(dumps, frames):
+        cols = fr["columns"]
+        assert cols[cols.index("x"):cols.index("x") + 3] == ["x", "y", "z"], (d, cols)
+        assert np.all(fr["data"][:, cols.index("z")] == 0.0), d
+    data = workdir / "start.data"
+    assert data.is_file(), "the deck wrote no start.data"
+    head = data.read_text().split("Atoms", 1)[0]
+    natoms = int(re.search(r"^(\d+) atoms$", head, re.M).group(1))
+    nbonds = int(re.search(r"^(\d+) bonds$", head, re.M).group(1))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        top = mda.Universe(str(data), format="DATA", atom_style="id type x y z diameter density resid")
+        u = mda.Universe(dumps[0], dumps, topology_format="LAMMPSDUMP", format="LAMMPSDUMP")
+    assert len(top.atoms) == natoms and len(top.bonds) == nbonds and nbonds > 0
+    assert np.all(top.atoms.positions[:, 2] == 0.0)
+    assert len(u.trajectory) == len(dumps)
+    for ts, fr in zip(u.trajectory, frames):
+        cols = fr["columns"]
+        order = np.argsort(fr["data"][:, cols.index("id")])
+        ids = fr["data"][order, cols.index("id")].astype(int)
+        assert np.array_equal(np.sort(u.atoms.ids), ids)
+        pos = u.atoms.positions[np.argsort(u.atoms.ids)]
+        xy = fr["data"][order][:, [cols.index("x"), cols.index("y")]]
+        # MDAnalysis keeps float32 (and Angstrom = the deck's length unit)
+        assert np.allclose(pos[:, :2], xy, rtol=1e-6, atol=1e-6 * np.max(np.abs(xy)))
+        assert np.all(pos[:, 2] == 0.0)
+    assert np.array_equal(np.sort(top.atoms.ids), np.sort(frames[0]["data"][:, frames[0]["columns"].index("id")].astype(int)))
 
 
 def dump_files(workdir, kind="atoms"):

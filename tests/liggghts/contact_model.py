@@ -48,11 +48,14 @@ LAMMPS_VERSION = int(os.environ.get("MORTAR_LAMMPS_VERSION") or 0)
 WALL_CONTACT_RADIUS = LAMMPS_VERSION > 20210929
 
 
-def simulate(model, atoms, c, dt, nsteps, every=1, floor=None, gravity=0.0, skin=None):
+def simulate(model, atoms, c, dt, nsteps, every=1, floor=None, gravity=0.0, skin=None,
+             wall_contact_radius=None):
     """atoms: list of dicts (x, y, r, m, vx, vy, wz); c: kn kt gn gt mu;
     floor: y of a horizontal wall; gravity: g along -y; skin: the neighbour
     skin of the engine run (needed for LIGGGHTS's history, (3) above).
     Returns {step: (x (n,2), v (n,2), w (n,))} every `every` steps."""
+    # the LAMMPS wall law: None = the one of the LAMMPS under test
+    wall_scaled = WALL_CONTACT_RADIUS if wall_contact_radius is None else wall_contact_radius
     n = len(atoms)
     x = np.array([[a["x"], a["y"]] for a in atoms], float)
     v = np.array([[a.get("vx", 0.0), a.get("vy", 0.0)] for a in atoms], float)
@@ -188,7 +191,7 @@ def simulate(model, atoms, c, dt, nsteps, every=1, floor=None, gravity=0.0, skin
         wr = ci * w[i] / r
         vtr = np.array([vt[0] + d[1] * wr, vt[1] - d[0] * wr])
         fn = c["kn"] * delta - meff * c["gn"] * vn
-        a = np.sqrt(delta * R[i]) if (model == "lammps" and WALL_CONTACT_RADIUS) else None
+        a = np.sqrt(delta * R[i]) if (model == "lammps" and wall_scaled) else None
         fs = tangential(("w", i), meff, fn, vtr, en, update, c["kt"], c["gt"], c["mu"], a)
         f[i] += fn * en + fs
         t[i] -= ci * (en[0] * fs[1] - en[1] * fs[0])

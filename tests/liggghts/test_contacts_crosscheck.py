@@ -175,4 +175,16 @@ def test_pile_collapse(tmp_path):
     y0 = np.mean([a["y"] for a in atoms])
     ycm = {eng: out[eng][last]["y"].mean() for eng in out}
     assert ycm["lammps"] < 0.8 * y0 and ycm["liggghts"] < 0.8 * y0
-    assert abs(ycm["lammps"] - ycm["liggghts"]) < 0.03 * ycm["lammps"], ycm
+    if not cm.WALL_CONTACT_RADIUS:
+        assert abs(ycm["lammps"] - ycm["liggghts"]) < 0.03 * ycm["lammps"], ycm
+    else:
+        # LAMMPS 4Feb2025's wall spring kt sqrt(delta R) is almost no
+        # friction at these overlaps: its pile spreads lower.  The LAMMPS
+        # model with the 29Sep2021 wall law lands where LIGGGHTS does
+        old = cm.simulate("lammps", atoms, c, dt, nsteps, every=20, floor=0.0, gravity=9.81,
+                          skin=skin, wall_contact_radius=False)
+        y_old = old[last][0][:, 1].mean()
+        print(f"pile height: LAMMPS 4Feb2025 {ycm['lammps']:.5g}, LIGGGHTS {ycm['liggghts']:.5g}, "
+              f"LAMMPS law with the 29Sep2021 wall {y_old:.5g}")
+        assert ycm["lammps"] < ycm["liggghts"]
+        assert abs(y_old - ycm["liggghts"]) < 0.03 * y_old, (y_old, ycm)
