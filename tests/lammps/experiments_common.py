@@ -56,18 +56,19 @@ def check_native_outputs(workdir):
         top = mda.Universe(str(data), format="DATA", atom_style="id type x y z diameter density resid")
         u = mda.Universe(dumps[0], dumps, topology_format="LAMMPSDUMP", format="LAMMPSDUMP")
     assert len(top.atoms) == natoms and len(top.bonds) == nbonds and nbonds > 0
-    assert np.all(top.atoms.positions[:, 2] == 0.0)
+    assert np.all(top.atoms.positions[:, 2] == 0.0)     # the DATA parser keeps the coordinates
     assert len(u.trajectory) == len(dumps)
     for ts, fr in zip(u.trajectory, frames):
         cols = fr["columns"]
         order = np.argsort(fr["data"][:, cols.index("id")])
         ids = fr["data"][order, cols.index("id")].astype(int)
         assert np.array_equal(np.sort(u.atoms.ids), ids)
-        pos = u.atoms.positions[np.argsort(u.atoms.ids)]
-        xy = fr["data"][order][:, [cols.index("x"), cols.index("y")]]
-        # MDAnalysis keeps float32 (and Angstrom = the deck's length unit)
-        assert np.allclose(pos[:, :2], xy, rtol=1e-6, atol=1e-6 * np.max(np.abs(xy)))
-        assert np.all(pos[:, 2] == 0.0)
+        pos = u.atoms.positions[np.argsort(u.atoms.ids)].astype(float)
+        xyz = fr["data"][order][:, [cols.index("x"), cols.index("y"), cols.index("z")]]
+        # MDAnalysis keeps float32 (Angstrom = the deck's length unit) and
+        # puts the origin at the box's lower corner
+        lo = np.asarray(fr["box"], float)[:, 0]
+        assert np.allclose(pos, xyz - lo, rtol=0, atol=1e-6 * np.max(np.abs(xyz - lo)))
     assert np.array_equal(np.sort(top.atoms.ids), np.sort(frames[0]["data"][:, frames[0]["columns"].index("id")].astype(int)))
 
 
