@@ -33,7 +33,9 @@ def check_native_outputs(workdir):
     state at the start: MDAnalysis reads both natively (LAMMPSDUMP, DATA),
     as OVITO does.  Checked: z is 0 in every dump; MDAnalysis reads all dump
     frames with the dump's x, y (float32); its DATA parser reads start.data
-    with as many atoms and bonds as its header and the first dump's ids."""
+    with as many atoms and bonds as its header and the first dump's ids.
+    (z is 0 up to round-off, ~1e-17 box sizes, in the discs of a rigid
+    body: fix rigid sets their positions from its quaternion.)"""
     import warnings
 
     import MDAnalysis as mda
@@ -45,7 +47,11 @@ def check_native_outputs(workdir):
     for d, fr in zip(dumps, frames):
         cols = fr["columns"]
         assert cols[cols.index("x"):cols.index("x") + 3] == ["x", "y", "z"], (d, cols)
-        assert np.all(fr["data"][:, cols.index("z")] == 0.0), d
+        # z = 0; the rigid loading beam of the fixity-1 decks (fix rigid
+        # rebuilds its discs' positions from a quaternion) has round-off z
+        box = np.asarray(fr["box"], float)
+        zmax = float(np.max(np.abs(fr["data"][:, cols.index("z")])))
+        assert zmax <= 1e-12 * np.max(box[:2, 1] - box[:2, 0]), (d, zmax)
     data = workdir / "start.data"
     assert data.is_file(), "the deck wrote no start.data"
     head = data.read_text().split("Atoms", 1)[0]

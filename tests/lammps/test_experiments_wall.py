@@ -19,6 +19,7 @@ import numpy as np
 import pytest
 
 import experiments_common as ec
+import mortar_testlib as mt
 
 
 @pytest.fixture(scope="module")
@@ -64,3 +65,18 @@ def test_both_diagonal_families(run):
     # majority (30 % more; isotropic cracking would give a ratio near 1)
     assert dp > 1.3 * up_p, (dp, up_p)
     assert up_n > 1.3 * dn, (up_n, dn)
+
+
+def test_wall_frame_deck(tmp_path):
+    """inputs/wall_frame (small): run_deck checks its outputs (start.data,
+    dumps with z = 0, read by MDAnalysis); the frame carries a load and the
+    wall cracks: every break of the log is counted in load_disp.txt, split
+    into tension and shear, and the load rose to a peak first."""
+    ec.run_deck("wall_frame", tmp_path, np_=1)
+    ld = np.loadtxt(tmp_path / "load_disp.txt")
+    recs = mt.parse_breaklog(tmp_path / "breaks.log")
+    broken, tension, shear = ld[-1, 3], ld[-1, 4], ld[-1, 5]
+    assert len(recs) == broken > 50
+    assert tension + shear == broken and tension > 0 and shear > 0
+    assert sum(r["mode"] == "tension" for r in recs) == tension
+    assert np.max(np.abs(ld[:, 1])) > 10 * abs(ld[0, 1])
