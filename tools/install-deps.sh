@@ -66,19 +66,28 @@ Suites: $SUITE $SUITE-updates
 Components: main
 Signed-By: /usr/share/keyrings/debian-archive-keyring.gpg"
 have_source() { apt-get source -qq --print-uris "lammps=$src_version" >/dev/null 2>&1; }
-if [ -f "$SRC_LIST" ] && [ "$(cat "$SRC_LIST")" != "$want_src" ]; then
-  printf '%s\n' "$want_src" > "$SRC_LIST"
-  apt-get update -q
-fi
-if ! have_source; then
-  printf '%s\n' "$want_src" > "$SRC_LIST"
-  apt-get update -q
-  have_source || die "no deb-src entry has lammps $src_version (wrote $SRC_LIST for $SUITE); the mirror $MIRROR may no longer carry it"
-fi
+ensure_deb_src() {
+  if [ -f "$SRC_LIST" ] && [ "$(cat "$SRC_LIST")" != "$want_src" ]; then
+    printf '%s\n' "$want_src" > "$SRC_LIST"
+    apt-get update -q
+  fi
+  if ! have_source; then
+    printf '%s\n' "$want_src" > "$SRC_LIST"
+    apt-get update -q
+    have_source || die "no deb-src entry has lammps $src_version (wrote $SRC_LIST for $SUITE); the mirror $MIRROR may no longer carry it"
+  fi
+}
 
 tree="$LAMMPS_SRC_ROOT/lammps-$upstream"
 marker="$tree/src/fmt/format.h"
+hdr_version() { sed -nE 's/^#define LAMMPS_VERSION "(.*)"/\1/p' "$tree/src/version.h" 2>/dev/null; }
+if [ -f "$marker" ] && [ "$(hdr_version)" != "$lib_lammps_version" ]; then
+  # e.g. the 29Sep2021 source unpacked under this name by an older script
+  echo "install-deps: $tree holds LAMMPS '$(hdr_version)', the library is '$lib_lammps_version': fetching again"
+  rm -rf "$tree"
+fi
 if [ ! -f "$marker" ]; then
+  ensure_deb_src
   mkdir -p "$LAMMPS_SRC_ROOT"
   rm -rf "$tree"
   work="$(mktemp -d "$LAMMPS_SRC_ROOT/fetch.XXXXXX")"
@@ -102,7 +111,7 @@ if [ ! -f "$marker" ]; then
 fi
 [ -f "$marker" ] || die "LAMMPS headers not found at $marker"
 
-hdr_lammps_version="$(sed -nE 's/^#define LAMMPS_VERSION "(.*)"/\1/p' "$tree/src/version.h")"
+hdr_lammps_version="$(hdr_version)"
 if [ "$hdr_lammps_version" != "$lib_lammps_version" ]; then
   die "the LAMMPS headers in $tree/src are version '$hdr_lammps_version' but the installed library $libfile is '$lib_lammps_version'; remove $tree and run again (or set MORTAR_LAMMPS_SRC_ROOT)"
 fi
