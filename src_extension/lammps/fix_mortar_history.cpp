@@ -8,6 +8,7 @@
 #include "domain.h"
 #include "error.h"
 #include "force.h"
+#include "lammps_compat.h"
 #include "memory.h"
 #include "modify.h"
 #include "neighbor.h"
@@ -321,7 +322,7 @@ void FixMortarHistory::renumber_if_ids_changed()
     if (records_[i][0] != 0.0 && records_[i][0] != static_cast<double>(tag[i])) changed = 1;
   MPI_Allreduce(&changed, &any, 1, MPI_INT, MPI_MAX, world);
   if (any) {
-    comm->forward_comm_fix(this);
+    mortar_compat::forward_comm(comm, this);
     std::unordered_map<long long, tagint> renumbered;
     for (int i = 0; i < nall; i++)
       if (records_[i][0] != 0.0) renumbered[static_cast<long long>(records_[i][0])] = tag[i];

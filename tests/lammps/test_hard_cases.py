@@ -61,7 +61,7 @@ fix             2 all enforce2d
 
 def run_section(dt, every, n):
     return f"""
-timestep        {dt!r}
+timestep        {float(dt)!r}
 thermo          {every}
 {ENERGY_THERMO}
 thermo_modify   norm no format float %.17g
@@ -127,7 +127,11 @@ def test_stiffness_contrast_dt_from_mortar_alone(wd):
     assert warn and float(warn.group(1)) > 5, text[-2000:]
     msg = mt.error_message(text)
     print(msg)
-    m = re.search(r"non-finite force in bond (\d+)-(\d+) at step (\d+): x\1 = \(", msg or "")
+    # bond_style mortar stops at the first non-finite bond force (29Sep2021);
+    # LAMMPS 4Feb2025 may stop first, when the diverging discs leave the
+    # ghost shell and its bond topology build misses a partner
+    m = (re.search(r"non-finite force in bond (\d+)-(\d+) at step (\d+): x\1 = \(", msg or "")
+         or re.search(r"Bond atoms (\d+) (\d+) missing on proc \d+ at step (\d+)", msg or ""))
     assert m, msg
     assert int(m.group(3)) < 100
 
@@ -199,7 +203,7 @@ compute         p all reduce sum v_px v_py
 variable        vyp equal vy[{pid}]""")
     dtc = mt.run_lammps(deck + run_section(1e-9, 1, 0), wd / "dtc", files=files).col("f_m[5]")[0]
     deck += f"""
-timestep        {0.3 * dtc!r}
+timestep        {float(0.3 * dtc)!r}
 thermo          20
 thermo_style    custom step ke c_erot ebond v_etot f_m[1] f_m[2] f_m[3] f_m[4] c_p[1] c_p[2] v_vyp
 thermo_modify   norm no format float %.17g

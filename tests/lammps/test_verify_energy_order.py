@@ -61,7 +61,7 @@ run             {n}
 
 def critical_dt(wd, files):
     run = mt.run_lammps(DECK.format(dt=1e-4, every=1, n=0), wd / "dtcrit", files=files)
-    return run.col("f_m[5]")[0]
+    return float(run.col("f_m[5]")[0])
 
 
 def test_energy_error_is_second_order(wd):

@@ -13,6 +13,7 @@ stresses of stress_strain.txt.
 """
 from __future__ import annotations
 
+import os
 import re
 import sys
 import tempfile
@@ -21,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = Path(os.environ.get("MORTAR_ROOT") or Path(__file__).resolve().parents[2])   # the checkout
 sys.path.insert(0, str(ROOT / "tests" / "lammps"))
 import mortar_testlib as mt  # noqa: E402  (run_lammps; dumps and breaks as mortar_analysis reads them)
 import experiments_common as ec  # noqa: E402  (the dump files of a run, the scene variables)
