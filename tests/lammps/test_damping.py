@@ -56,8 +56,8 @@ def test_viscous_sphere_decays_the_spin_exponentially(wd):
     gamma, w0, dt, steps = 0.05, 2.0, 0.001, 2000
     deck = mt.header() + BASE + f"""
 fix             d all viscous/sphere {gamma} scale 2 3.0
-variable        w1 equal c_pa[1][1]
-variable        w2 equal c_pa[2][1]
+variable        w1 equal C_pa[1][1]
+variable        w2 equal C_pa[2][1]
 timestep        {dt}
 thermo          {steps}
 thermo_style    custom step v_w1 v_w2
@@ -156,8 +156,8 @@ run             0
 displace_atoms  two move 0 0.05 0
 fix             d all damping/cundall 0.0 {gamma_a}
 compute         pa all property/atom tqz
-variable        t1 equal c_pa[1]
-variable        t2 equal c_pa[2]
+variable        t1 equal C_pa[1]
+variable        t2 equal C_pa[2]
 thermo_style    custom step v_t1 v_t2
 thermo_modify   norm no format float %.17g
 run             0

@@ -22,7 +22,8 @@ def test_rebuild_matches_shipped_small_specimen(tmp_path):
     # elsewhere (Debian 13: numpy 2, glibc 2.41) the packing's last bits
     # differ and the random packing then takes another course: the same
     # statistics are required instead
-    sn, so = (json.loads([l for l in t[:30] if l.startswith("# {")][0][2:]) for t in (new, old))
+    sn = builder.read_stats(tmp_path / "data.specimen.small")
+    so = builder.read_stats(mt.ROOT / "inputs" / "compression" / "data.specimen.small")
     print({k: (sn[k], so[k]) for k in ("atoms", "bonds", "phi_packing", "coordination", "dmean")})
     for k in ("grading", "packing", "region", "seed", "max_bonds_per_atom", "rattlers_dropped"):
         assert sn[k] == so[k], k
