@@ -88,12 +88,14 @@ class Scene:
     floor: y of a horizontal wall (fix wall/gran), or None
     bonds: list of create requests (g1, g2, type, rmin, rmax) on groups
       'all' or 'tN' (atoms of type N); coeffs: {type: 'kn .. ks .. ...'}
+    integrate: the group fix nve/sphere integrates (e.g. 't1' when the atoms
+      of other types are driven by fix move in extra_lammps/extra_liggghts)
     """
 
     def __init__(self, atoms, box, dt, contact=None, gravity=0.0, floor=None, skin=None,
                  coeffs=None, bonds=(), units="si", ntypes=1, mortar_fix="", newton="off",
                  boundary="f f p",
-                 extra_lammps="", extra_liggghts="", disc=True):
+                 extra_lammps="", extra_liggghts="", disc=True, integrate="all"):
         self.atoms = atoms
         self.box = box
         self.dt = dt
@@ -112,6 +114,7 @@ class Scene:
         self.extra_lammps = extra_lammps
         self.extra_liggghts = extra_liggghts
         self.disc = disc
+        self.integrate = integrate    # group integrated by fix nve/sphere (others: fix move)
 
 
 def _atoms_lines(scene, engine):
@@ -159,7 +162,7 @@ def lammps_deck(scene, run_text, dump_every=None, dump_cols="id x y vx vy omegaz
             lines.append(f"create_bonds many {g1} {g2} {t} {rmin!r} {rmax!r}")
         lines.append("special_bonds lj/coul 1 1 1")
         lines.append(f"fix m all mortar {scene.mortar_fix}")
-    lines.append("fix nve all nve/sphere" + (" disc" if scene.disc else ""))
+    lines.append(f"fix nve {scene.integrate} nve/sphere" + (" disc" if scene.disc else ""))
     lines.append("fix e2d all enforce2d")
     if scene.gravity:
         lines.append(f"fix grav all gravity {scene.gravity!r} vector 0 -1 0")
@@ -209,7 +212,7 @@ def liggghts_deck(scene, run_text, dump_every=None, dump_cols="id x y vx vy omeg
             lines.append(f"fix_modify m bond_coeff {t} {text}")
         for (g1, g2, t, rmin, rmax) in scene.bonds:
             lines.append(f"fix_modify m create_bonds many {g1} {g2} {t} {rmin!r} {rmax!r}")
-    lines.append("fix nve all nve/sphere")
+    lines.append(f"fix nve {scene.integrate} nve/sphere")
     lines.append("fix e2d all enforce2d")
     if scene.gravity:
         lines.append(f"fix grav all gravity {scene.gravity!r} vector 0 -1 0")

@@ -1,0 +1,33 @@
+"""The reference data of this folder (written from lmp-mortar) against the
+LIGGGHTS adapter: liggghts-mortar builds the same patch itself
+(create_atoms + set, fix_modify m create_bonds many; refcase.liggghts_deck)
+and runs the same loading. The discs never touch, so both engines compute
+the mortar law alone; they sum the bond forces in a different order, hence
+the YAML's epsilon_liggghts (README.md). LIGGGHTS's global vector has the
+first five entries (no turned-off bonds); its energy is fix mortar's
+scalar, its bond virial compute pressure's `fix` part.
+"""
+import pytest
+
+import refcase as rc
+
+lg = rc.lg
+
+
+@pytest.fixture(scope="session", autouse=True)
+def liggghts_binary():
+    if not lg.LIG.exists():
+        pytest.skip(f"liggghts-mortar not built ({lg.LIG}): LIGGGHTS is optional")
+
+
+@pytest.mark.parametrize("np_", [1, 2])
+def test_liggghts_against_the_reference(ref, tmp_path, np_):
+    case, y = ref
+    run = lg.run("liggghts", rc.liggghts_deck(case), tmp_path, np_=np_)
+    if np_ == 2:
+        assert "2 by 1 by 1 MPI processor grid" in run.log or "1 by 2 by 1" in run.log
+    state = rc.state_from_outputs(tmp_path, run)
+    errors = rc.compare(state, y, y["epsilon_liggghts"], f"liggghts-mortar {np_} rank(s)",
+                        vector_len=5)
+    print(f"liggghts {np_}: " + ", ".join(f"{k} {v:.1e}" for k, v in sorted(errors.items())))
+    assert [tuple(b) for b in state["breaks"]] == [tuple(b) for b in y["breaks"]]
