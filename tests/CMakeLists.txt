@@ -3,17 +3,39 @@ find_package(GTest REQUIRED)
 add_executable(test_mortar_law unit/test_mortar_law.cpp)
 target_link_libraries(test_mortar_law PRIVATE mortar_law GTest::gtest_main)
 include(GoogleTest)
-gtest_discover_tests(test_mortar_law)
+gtest_discover_tests(test_mortar_law PROPERTIES LABELS "unit;quick")
 # The break bookkeeping both adapters share (needs MPI, one rank).
 add_executable(test_mortar_breaks unit/test_mortar_breaks.cpp)
 target_link_libraries(test_mortar_breaks PRIVATE mortar_shared GTest::gtest)
-gtest_discover_tests(test_mortar_breaks PROPERTIES ENVIRONMENT
+gtest_discover_tests(test_mortar_breaks PROPERTIES LABELS "unit;quick" ENVIRONMENT
                      "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 
-# LAMMPS and Python tests: pytest on Debian's python (it has python3-lammps),
-# one ctest entry per test file so that ctest -j spreads them.
+# Labels: every test has `quick` or `slow`, and its group: `unit`, `lammps`,
+# `python`, `liggghts`, `reference` (the YAML reference data, which also
+# exercise the lammps/python or liggghts routes). `ctest -L quick` is the
+# subset for every change (under 2 minutes on a 2-core machine, see
+# tests/reference/README.md for how that was measured); `slow` holds the
+# experiments and long verification runs. A new test file is quick unless
+# it is added to MORTAR_SLOW_TESTS.
+set(MORTAR_SLOW_TESTS
+    lammps.test_experiments_calibrate lammps.test_experiments_compression
+    lammps.test_experiments_frame lammps.test_experiments_rc_wall
+    lammps.test_experiments_scenes lammps.test_experiments_wall)
+
+function(mortar_labels test_name)
+  if(test_name IN_LIST MORTAR_SLOW_TESTS)
+    set(speed slow)
+  else()
+    set(speed quick)
+  endif()
+  set_tests_properties(${test_name} PROPERTIES LABELS "${speed};${ARGN}")
+endfunction()
+
+# LAMMPS, Python and reference-data tests: pytest on Debian's python (it has
+# python3-lammps), one ctest entry per test file so that ctest -j spreads them.
 set(MORTAR_PYTHON "/usr/bin/python3" CACHE FILEPATH "Python with python3-lammps, numpy, pytest")
-file(GLOB MORTAR_PYTESTS ${CMAKE_CURRENT_SOURCE_DIR}/lammps/test_*.py ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+file(GLOB MORTAR_PYTESTS ${CMAKE_CURRENT_SOURCE_DIR}/lammps/test_*.py ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py
+     ${CMAKE_CURRENT_SOURCE_DIR}/reference/test_reference_lammps.py)
 foreach(test_file ${MORTAR_PYTESTS})
   get_filename_component(test_name ${test_file} NAME_WE)
   get_filename_component(test_dir ${test_file} DIRECTORY)
@@ -23,17 +45,30 @@ foreach(test_file ${MORTAR_PYTESTS})
   set_tests_properties(${test_group}.${test_name} PROPERTIES
     ENVIRONMENT "MORTAR_LMP=$<TARGET_FILE:lmp-mortar>;MORTAR_LIB=$<TARGET_FILE:mortar>;MORTAR_ROOT=${PROJECT_SOURCE_DIR};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;OMP_NUM_THREADS=1"
     TIMEOUT 600)
+  if(test_group STREQUAL "reference")
+    mortar_labels(${test_group}.${test_name} reference lammps python)
+  else()
+    mortar_labels(${test_group}.${test_name} ${test_group})
+  endif()
 endforeach()
 
 # LIGGGHTS tests, when the adapter is built.
 if(TARGET liggghts-mortar)
-  file(GLOB MORTAR_LIGGGHTS_PYTESTS ${CMAKE_CURRENT_SOURCE_DIR}/liggghts/test_*.py)
+  file(GLOB MORTAR_LIGGGHTS_PYTESTS ${CMAKE_CURRENT_SOURCE_DIR}/liggghts/test_*.py
+       ${CMAKE_CURRENT_SOURCE_DIR}/reference/test_reference_liggghts.py)
   foreach(test_file ${MORTAR_LIGGGHTS_PYTESTS})
     get_filename_component(test_name ${test_file} NAME_WE)
-    add_test(NAME liggghts.${test_name}
+    get_filename_component(test_dir ${test_file} DIRECTORY)
+    get_filename_component(test_group ${test_dir} NAME)
+    add_test(NAME ${test_group}.${test_name}
              COMMAND ${MORTAR_PYTHON} -m pytest -q -p no:cacheprovider ${test_file})
-    set_tests_properties(liggghts.${test_name} PROPERTIES
+    set_tests_properties(${test_group}.${test_name} PROPERTIES
       ENVIRONMENT "MORTAR_LIGGGHTS=$<TARGET_FILE:liggghts-mortar>;MORTAR_LMP=$<TARGET_FILE:lmp-mortar>;MORTAR_ROOT=${PROJECT_SOURCE_DIR};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;OMP_NUM_THREADS=1"
       TIMEOUT 900)
+    if(test_group STREQUAL "reference")
+      mortar_labels(${test_group}.${test_name} reference liggghts)
+    else()
+      mortar_labels(${test_group}.${test_name} liggghts)
+    endif()
   endforeach()
 endif()

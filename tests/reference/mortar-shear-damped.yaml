@@ -1,6 +1,6 @@
 ---
 lammps_version: 29 Sep 2021 - Update 2
-date_generated: Wed Dec 16 14:56:46 2026
+date_generated: Wed Dec 16 15:03:09 2026
 epsilon: 1.0e-13
 epsilon_roundoff: 1.0e-08
 epsilon_liggghts: 1.0e-08
@@ -23,6 +23,7 @@ case: ! |
   run_steps 200
   seed 11
   skin 0.3
+  turn_off none
   vtop 0.01
 natoms: 35
 nbonds: 82

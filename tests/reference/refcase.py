@@ -35,11 +35,18 @@ import lgtest as lg  # noqa: E402
 # `vtop` (simple shear); the rows between are integrated. vp/vs springs with
 # damping, finite strengths: bonds break in tension and in shear during the
 # loading, before the reference states.
+#
+# "shear-damped-off" is the same loading, then the bonds among atoms
+# `turn_off` are turned off (delete_bonds ... multi: negative type, no force,
+# history kept, counted in f_m[1] and f_m[6]) before the reference states.
+# LAMMPS only: the LIGGGHTS adapter's bonds are not LAMMPS bonds.
+SHEAR_DAMPED = dict(
+    nx=7, ny=5, seed=11, radius=(0.42, 0.48), mass=(1.0, 1.2), cutoff=1.05,
+    coeff="vp 30 vs 17 tension 1.5 cohesion 0.8 friction 0.3 damp 0.1",
+    vtop=0.01, dt=0.002, skin=0.3, pre_steps=600, run_steps=200, turn_off="")
 CASES = {
-    "shear-damped": dict(
-        nx=7, ny=5, seed=11, radius=(0.42, 0.48), mass=(1.0, 1.2), cutoff=1.05,
-        coeff="vp 30 vs 17 tension 1.5 cohesion 0.8 friction 0.3 damp 0.1",
-        vtop=0.01, dt=0.002, skin=0.3, pre_steps=600, run_steps=200),
+    "shear-damped": SHEAR_DAMPED,
+    "shear-damped-off": dict(SHEAR_DAMPED, turn_off="17 18 24 25"),
 }
 
 # relative tolerances, per route (README.md: how they were measured)
@@ -120,11 +127,22 @@ thermo          100
 
 
 def lammps_loading(case, fix_options="log breaks.log", extra=""):
-    """The deck up to the loaded state (before the reference states); extra
-    goes before its run command."""
+    """The deck up to the loaded state (before the reference states),
+    bonds turned off if the case says so; extra goes before its run command."""
+    c = CASES[case]
     return (mt.header() + "read_data       patch.data\n" + lammps_styles(case) +
             f"fix             m all mortar {fix_options}\n" + lammps_motion(case) + extra +
-            f"run             {CASES[case]['pre_steps']}\n")
+            f"run             {c['pre_steps']}\n" + turn_off_commands(case))
+
+
+def turn_off_commands(case):
+    """delete_bonds ... multi of the case's turn_off atoms. Stock LAMMPS
+    writes turned-off bonds with their positive type to restart and data
+    files (AtomVecBond::pack_restart_pre, AtomVec::pack_bond), so they come
+    back on after read_restart / read_data and the continuation decks turn
+    them off again (their r0 and us are kept, as for every bond)."""
+    ids = CASES[case]["turn_off"]
+    return f"group           off id {ids}\ndelete_bonds    off multi\n" if ids else ""
 
 
 def reference_commands(case, dump=True):
@@ -142,8 +160,8 @@ def restart_deck(case):
     return ("read_restart    p.restart\ncomm_modify     vel yes\n" +
             "neighbor        {skin!r} bin\nneigh_modify    delay 0 every 1 check yes\n".format(
                 skin=CASES[case]["skin"]) +
-            "fix             m all mortar log breaks.log\n" + lammps_motion(case) +
-            reference_commands(case))
+            "fix             m all mortar log breaks.log\n" + turn_off_commands(case) +
+            lammps_motion(case) + reference_commands(case))
 
 
 def data_deck(case):
@@ -155,7 +173,7 @@ def data_deck(case):
             "create_box      3 box bond/types 1 extra/bond/per/atom 8\n" + lammps_styles(case) +
             "fix             m all mortar log breaks.log\n"
             "read_data       p.data add append fix m NULL MortarHistory\n" +
-            lammps_motion(case) + reference_commands(case))
+            turn_off_commands(case) + lammps_motion(case) + reference_commands(case))
 
 
 # ---------------------------------------------------------------------------
@@ -252,7 +270,8 @@ def write_yaml(case, state, path, lammps_version, date):
              "prerequisites: ! |\n  atom hybrid sphere bond\n  bond mortar\n  fix mortar",
              'pre_commands: ! ""', 'post_commands: ! ""',
              f"input_file: refcase.py {case}",
-             "case: ! |\n" + "".join(f"  {k} {c[k]}\n" for k in sorted(c)).rstrip("\n"),
+             "case: ! |\n" + "".join(f"  {k} {v}\n" for k, v in
+                                     sorted(case_parameters_text(case).items())).rstrip("\n"),
              f"natoms: {len(p['pos'])}", f"nbonds: {len(p['bonds'])}",
              "bond_style: mortar", f"bond_coeff: ! |\n  1 {c['coeff']}",
              f"init_step: {state['init']['step']}", f"run_step: {state['run']['step']}",
@@ -297,7 +316,7 @@ def read_yaml(path):
 
 def case_parameters_text(case):
     """The case's parameters as read_yaml gives them back (strings)."""
-    return {k: str(v) for k, v in CASES[case].items()}
+    return {k: str(v) if str(v) else "none" for k, v in CASES[case].items()}
 
 
 # ---------------------------------------------------------------------------

@@ -23,6 +23,8 @@ def liggghts_binary():
 @pytest.mark.parametrize("np_", [1, 2])
 def test_liggghts_against_the_reference(ref, tmp_path, np_):
     case, y = ref
+    if rc.CASES[case]["turn_off"]:
+        pytest.skip("bonds turned off by delete_bonds: LAMMPS bonds only (docs/liggghts.md)")
     run = lg.run("liggghts", rc.liggghts_deck(case), tmp_path, np_=np_)
     if np_ == 2:
         assert "2 by 1 by 1 MPI processor grid" in run.log or "1 by 2 by 1" in run.log
