@@ -244,6 +244,69 @@ def run_lammps_reference(case, workdir, np_=1):
     return state_from_outputs(workdir, run)
 
 
+def python_state(lmp, step):
+    """The reference quantities through python3-lammps's library interface:
+    per-atom arrays by gather_atoms (ordered by ID on any number of ranks),
+    the bond energy (thermo keyword ebond), the bonds' virial (compute pb),
+    fix mortar's global vector (extract_fix)."""
+    from lammps import LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR
+    n = lmp.get_natoms()
+    ids = np.arange(1, n + 1, dtype=float)[:, None]
+
+    def gather(name):
+        return np.ctypeslib.as_array(lmp.gather_atoms(name, 1, 3)).reshape(n, 3).copy()
+
+    f, t, x, v, w = (gather(k) for k in ("f", "torque", "x", "v", "omega"))
+    assert lmp.extract_global("ntimestep") == step
+    return dict(step=step, energy=lmp.get_thermo("ebond"),
+                stress=list(lmp.numpy.extract_compute("pb", LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR)),
+                global_vector=[lmp.extract_fix("m", LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR, k)
+                               for k in range(6)],
+                forces=np.hstack([ids, f[:, :2]]), torques=np.hstack([ids, t[:, 2:]]),
+                pos=np.hstack([ids, x[:, :2]]), vel=np.hstack([ids, v[:, :2], w[:, 2:]]))
+
+
+def run_python_reference(case, workdir, finalize=False):
+    """The whole case through python3-lammps: lammps() + mortar_register()
+    of libmortar.so, the deck by commands_string. On more than one MPI rank
+    every rank calls this; rank 0 gets the state, the others None. finalize
+    ends MPI too (a script under mpirun; not in a process that makes
+    another lammps() afterwards)."""
+    import ctypes
+    import os
+    from lammps import lammps
+    c = CASES[case]
+    workdir = Path(workdir)
+    cwd = os.getcwd()
+    lmp = lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
+    lib = ctypes.CDLL(str(mt.LIB))
+    lib.mortar_register.argtypes = [ctypes.c_void_p]
+    lib.mortar_register(lmp.lmp)
+    rank = lmp.extract_setting("world_rank")
+    try:
+        if rank == 0:       # read_data reads on rank 0 only
+            for name, text in lammps_files(case).items():
+                (workdir / name).write_text(text)
+        os.chdir(workdir)
+        lmp.commands_string(lammps_loading(case))
+        lmp.command("run 0")
+        state = {"init": python_state(lmp, c["pre_steps"])}
+        lmp.command(f"run {c['run_steps']}")
+        state["run"] = python_state(lmp, c["pre_steps"] + c["run_steps"])
+        state["nprocs"] = lmp.extract_setting("world_size")
+    finally:
+        if finalize:
+            lmp.finalize()
+        else:
+            lmp.close()     # closes the breakage log
+        os.chdir(cwd)
+    if rank != 0:
+        return None
+    state["breaks"] = [(b["step"], b["id1"], b["id2"], b["mode"])
+                       for b in mt.parse_breaklog(workdir / "breaks.log")]
+    return state
+
+
 # ---------------------------------------------------------------------------
 # YAML: the force-styles layout, plus torques, the fix's global vector,
 # breaks, final positions and velocities

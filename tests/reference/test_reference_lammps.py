@@ -7,8 +7,11 @@ the loading, "run": after run_steps more steps). Per-atom values are
 matched by atom ID; the tolerances are relative (refcase.rel_errors, the
 YAML's epsilon keys; README.md).
 """
-import ctypes
+import os
+import pickle
 import shutil
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -61,53 +64,37 @@ def test_lmp_mortar_two_ranks(ref, tmp_path):
 
 
 # ---------------------------------------------------------------------------
-# python3-lammps, in this process
+# python3-lammps: in this process, and at 2 ranks under mpirun
 
 
-def python_state(lmp, step):
-    """The reference quantities through the library interface: per-atom
-    arrays by gather_atoms (ordered by ID on any number of ranks), the bond
-    energy (thermo keyword), the bonds' virial (compute pb), fix mortar's
-    global vector (extract_fix)."""
-    from lammps import LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR
-    n = lmp.get_natoms()
-    ids = np.arange(1, n + 1, dtype=float)[:, None]
-
-    def gather(name):
-        return np.ctypeslib.as_array(lmp.gather_atoms(name, 1, 3)).reshape(n, 3)
-
-    f, t, x, v, w = (gather(k) for k in ("f", "torque", "x", "v", "omega"))
-    assert lmp.extract_global("ntimestep") == step
-    return dict(step=step, energy=lmp.get_thermo("ebond"),
-                stress=list(lmp.numpy.extract_compute("pb", LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR)),
-                global_vector=[lmp.extract_fix("m", LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR, k)
-                               for k in range(6)],
-                forces=np.hstack([ids, f[:, :2]]), torques=np.hstack([ids, t[:, 2:]]),
-                pos=np.hstack([ids, x[:, :2]]), vel=np.hstack([ids, v[:, :2], w[:, 2:]]))
-
-
-def test_python_in_process(ref, tmp_path, monkeypatch):
-    from lammps import lammps
+def test_python_in_process(ref, tmp_path):
     case, y = ref
-    monkeypatch.chdir(tmp_path)
-    for name, text in rc.lammps_files(case).items():
-        (tmp_path / name).write_text(text)
-    lmp = lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
-    lib = ctypes.CDLL(str(mt.LIB))
-    lib.mortar_register.argtypes = [ctypes.c_void_p]
-    lib.mortar_register(lmp.lmp)
-    c = rc.CASES[case]
-    try:
-        lmp.commands_string(rc.lammps_loading(case))
-        lmp.command("run 0")
-        state = {"init": python_state(lmp, c["pre_steps"])}
-        lmp.command(f"run {c['run_steps']}")
-        state["run"] = python_state(lmp, c["pre_steps"] + c["run_steps"])
-    finally:
-        lmp.close()     # closes the breakage log
-    state["breaks"] = [(b["step"], b["id1"], b["id2"], b["mode"])
-                       for b in mt.parse_breaklog(tmp_path / "breaks.log")]
+    state = rc.run_python_reference(case, tmp_path)
     report("python", rc.compare(state, y, y["epsilon"], "python3-lammps"))
+    assert_same_breaks(state["breaks"], y)
+
+
+def test_python_two_ranks(ref, tmp_path):
+    """The same calls from `mpirun -np 2 python3`: gather_atoms collects the
+    per-atom arrays by ID from both ranks."""
+    case, y = ref
+    script = tmp_path / "ref.py"
+    script.write_text(f"""
+import pickle, sys
+from pathlib import Path
+sys.path.insert(0, {str(rc.HERE)!r})
+import refcase as rc
+state = rc.run_python_reference({case!r}, Path({str(tmp_path)!r}), finalize=True)
+if state is not None:
+    Path("state.pickle").write_bytes(pickle.dumps(state))
+""")
+    env = dict(os.environ, **mt.MPI_ENV)
+    proc = subprocess.run(["mpirun", "-np", "2", sys.executable, str(script)], cwd=tmp_path,
+                          env=env, capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    state = pickle.loads((tmp_path / "state.pickle").read_bytes())
+    assert state["nprocs"] == 2
+    report("python 2 ranks", rc.compare(state, y, y["epsilon_roundoff"], "python3-lammps 2 ranks"))
     assert_same_breaks(state["breaks"], y)
 
 
