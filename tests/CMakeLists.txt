@@ -20,7 +20,9 @@ gtest_discover_tests(test_mortar_breaks PROPERTIES LABELS "unit;quick" ENVIRONME
 set(MORTAR_SLOW_TESTS
     lammps.test_experiments_calibrate lammps.test_experiments_compression
     lammps.test_experiments_frame lammps.test_experiments_rc_wall
-    lammps.test_experiments_scenes lammps.test_experiments_wall)
+    lammps.test_experiments_scenes lammps.test_experiments_wall
+    liggghts.test_compression            # the compression experiment in both engines
+    liggghts.test_contacts_crosscheck)   # stock contact models of the two engines, no mortar code
 
 function(mortar_labels test_name)
   if(test_name IN_LIST MORTAR_SLOW_TESTS)

@@ -403,7 +403,8 @@ def rel_errors(got, ref):
 
 
 def compare(got, ref, eps, what, tags=("init", "run"), vector_len=None, extra=("pos", "vel")):
-    """Assert got (a state dict) equals ref within eps; return {quantity: max error}.
+    """Assert got (a state dict) equals ref within eps (None: no assertion);
+    return {quantity: max error}.
     Per-atom arrays are matched by atom ID. vector_len limits the global vector
     (LIGGGHTS has 5 entries); its counts (entries 1-4, 6) must be equal."""
     errors = {}
@@ -429,7 +430,7 @@ def compare(got, ref, eps, what, tags=("init", "run"), vector_len=None, extra=("
                 gv, rv = gv[:, 1:], rv[:, 1:]
             err = rel_errors(gv, rv)
             errors[f"{tag}_{key}"] = float(np.max(err)) if err.size else 0.0
-            if errors[f"{tag}_{key}"] > eps:
+            if eps is not None and errors[f"{tag}_{key}"] > eps:
                 k = np.unravel_index(np.argmax(err), np.shape(err))
                 failures.append(f"{what} {tag}_{key}: error {errors[f'{tag}_{key}']:.3e} > "
                                 f"{eps:g} at {k}: {np.asarray(gv)[k]!r} vs {np.asarray(rv)[k]!r}")

@@ -9,6 +9,7 @@ YAML's epsilon keys; README.md).
 """
 import os
 import pickle
+import re
 import shutil
 import subprocess
 import sys
@@ -148,13 +149,18 @@ def test_write_data_read_data(ref, tmp_path, np_):
 
 
 def test_a_changed_law_is_detected(ref, tmp_path, monkeypatch):
-    """The comparison is sharp enough to see a small change of the law: the
-    bond dashpot 0.1 % stronger fails at the YAML's epsilon."""
+    """The comparison is sharp enough to see a small change of the law: with
+    the bond dashpots 0.1 % stronger the forces differ by far more than the
+    round-off tolerance, and the comparison fails."""
     case, y = ref
     changed = dict(rc.CASES[case])
-    changed["coeff"] = changed["coeff"].replace("damp 0.1", "damp 0.1001")
+    changed["coeff"] = re.sub(r"damp (\S+)", lambda m: f"damp {float(m[1]) * 1.001!r}",
+                              changed["coeff"])
     assert changed["coeff"] != rc.CASES[case]["coeff"]
     monkeypatch.setitem(rc.CASES, case, changed)
     state = rc.run_lammps_reference(case, tmp_path)
+    errors = rc.compare(state, y, None, "changed damping")
+    report("damp x 1.001", errors)
+    assert max(errors["init_forces"], errors["run_forces"]) > 100 * y["epsilon_roundoff"]
     with pytest.raises(AssertionError):
         rc.compare(state, y, y["epsilon_roundoff"], "changed damping")
