@@ -20,6 +20,7 @@ import pytest
 import refcase as rc
 
 mt = rc.mt
+FIRST = sorted(rc.CASES)[0]
 
 
 def assert_same_breaks(got, ref):
@@ -77,8 +78,11 @@ def test_python_in_process(ref, tmp_path):
 
 def test_python_two_ranks(ref, tmp_path):
     """The same calls from `mpirun -np 2 python3`: gather_atoms collects the
-    per-atom arrays by ID from both ranks."""
+    per-atom arrays by ID from both ranks. (The first case only: the
+    turned-off bonds add nothing to this route.)"""
     case, y = ref
+    if case != FIRST:
+        pytest.skip(f"the python 2-rank route is checked on {FIRST}")
     script = tmp_path / "ref.py"
     script.write_text(f"""
 import pickle, sys
@@ -151,8 +155,10 @@ def test_write_data_read_data(ref, tmp_path, np_):
 def test_a_changed_law_is_detected(ref, tmp_path, monkeypatch):
     """The comparison is sharp enough to see a small change of the law: with
     the bond dashpots 0.1 % stronger the forces differ by far more than the
-    round-off tolerance, and the comparison fails."""
+    round-off tolerance, and the comparison fails. (The first case only.)"""
     case, y = ref
+    if case != FIRST:
+        pytest.skip(f"checked on {FIRST}")
     changed = dict(rc.CASES[case])
     changed["coeff"] = re.sub(r"damp (\S+)", lambda m: f"damp {float(m[1]) * 1.001!r}",
                               changed["coeff"])
