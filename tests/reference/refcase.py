@@ -203,11 +203,34 @@ thermo          100
 """
 
 
-def liggghts_deck(case):
+def liggghts_reference_commands(case):
+    return reference_commands(case).replace(
+        "modify format float %.17g sort id", 'modify format "%d' + " %.17g" * 8 + '" sort id')
+
+
+def liggghts_deck(case, tail=None):
+    """The whole case (tail None) or the loading followed by `tail`."""
     c = CASES[case]
-    text = (f"run {c['pre_steps']}\n" + reference_commands(case).replace(
-        "modify format float %.17g sort id", 'modify format "%d' + " %.17g" * 8 + '" sort id'))
+    text = f"run {c['pre_steps']}\n" + (liggghts_reference_commands(case) if tail is None
+                                        else tail)
     return lg.liggghts_deck(liggghts_scene(case), text, thermo_text=LIGGGHTS_THERMO)
+
+
+def liggghts_restart_deck(case):
+    """Continue from p.restart in a new LIGGGHTS: the contact properties,
+    pair style and neighbour settings of liggghts_deck again (LIGGGHTS does
+    not store them), fix mortar with the same ID (bonds and coefficients
+    come from the restart), the same integration and motion."""
+    c = CASES[case]
+    again = [ln for ln in liggghts_deck(case).splitlines()
+             if ln.startswith(("fix p", "pair_style", "pair_coeff", "neighbor", "neigh_modify"))]
+    scene = liggghts_scene(case)
+    return ("units lj\ndimension 2\natom_style sphere\natom_modify map array\nnewton off\n"
+            "communicate single vel yes\nread_restart p.restart\n" + "\n".join(again) + "\n" +
+            "fix m all mortar bondtypes 1 log breaks.log\n"
+            f"fix nve {scene.integrate} nve/sphere\nfix e2d all enforce2d\n" +
+            scene.extra_liggghts + f"timestep {c['dt']!r}\n" + LIGGGHTS_THERMO +
+            liggghts_reference_commands(case))
 
 
 # ---------------------------------------------------------------------------

@@ -7,6 +7,8 @@ the YAML's epsilon_liggghts (README.md). LIGGGHTS's global vector has the
 first five entries (no turned-off bonds); its energy is fix mortar's
 scalar, its bond virial compute pressure's `fix` part.
 """
+import shutil
+
 import pytest
 
 import refcase as rc
@@ -20,16 +22,45 @@ def liggghts_binary():
         pytest.skip(f"liggghts-mortar not built ({lg.LIG}): LIGGGHTS is optional")
 
 
+def lammps_bonds_only(case):
+    if rc.CASES[case]["turn_off"]:
+        pytest.skip("bonds turned off by delete_bonds: LAMMPS bonds only (docs/liggghts.md)")
+
+
+def report(what, errors):
+    print(f"{what}: " + ", ".join(f"{k} {v:.1e}" for k, v in sorted(errors.items())))
+
+
 @pytest.mark.parametrize("np_", [1, 2])
 def test_liggghts_against_the_reference(ref, tmp_path, np_):
     case, y = ref
-    if rc.CASES[case]["turn_off"]:
-        pytest.skip("bonds turned off by delete_bonds: LAMMPS bonds only (docs/liggghts.md)")
+    lammps_bonds_only(case)
     run = lg.run("liggghts", rc.liggghts_deck(case), tmp_path, np_=np_)
     if np_ == 2:
         assert "2 by 1 by 1 MPI processor grid" in run.log or "1 by 2 by 1" in run.log
     state = rc.state_from_outputs(tmp_path, run)
     errors = rc.compare(state, y, y["epsilon_liggghts"], f"liggghts-mortar {np_} rank(s)",
                         vector_len=5)
-    print(f"liggghts {np_}: " + ", ".join(f"{k} {v:.1e}" for k, v in sorted(errors.items())))
+    report(f"liggghts {np_}", errors)
     assert [tuple(b) for b in state["breaks"]] == [tuple(b) for b in y["breaks"]]
+
+
+@pytest.mark.parametrize("np_", [1, 2])
+def test_liggghts_read_restart(ref, tmp_path, np_):
+    """Loading + write_restart in one liggghts-mortar, read_restart and the
+    reference states in a second one."""
+    case, y = ref
+    lammps_bonds_only(case)
+    lg.run("liggghts", rc.liggghts_deck(case, tail="write_restart p.restart\n"), tmp_path,
+           np_=np_)
+    shutil.move(tmp_path / "breaks.log", tmp_path / "breaks.loading.log")
+    run = lg.run("liggghts", rc.liggghts_restart_deck(case), tmp_path, np_=np_,
+                 name="in.restart", logname="log.restart")
+    assert "Resetting per-atom state of Fix m Style mortar" in run.log
+    state = rc.state_from_outputs(tmp_path, run)
+    errors = rc.compare(state, y, y["epsilon_liggghts"], f"liggghts-mortar restart {np_}",
+                        vector_len=5)
+    report(f"liggghts restart {np_}", errors)
+    before = [(b["step"], b["id1"], b["id2"], b["mode"])
+              for b in rc.mt.parse_breaklog(tmp_path / "breaks.loading.log")]
+    assert before + [tuple(b) for b in state["breaks"]] == [tuple(b) for b in y["breaks"]]
