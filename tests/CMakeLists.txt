@@ -18,7 +18,7 @@ gtest_discover_tests(test_mortar_breaks PROPERTIES LABELS "unit;quick" ENVIRONME
 # experiments and long verification runs. A new test file is quick unless
 # it is added to MORTAR_SLOW_TESTS.
 set(MORTAR_SLOW_TESTS
-    lammps.test_experiments_calibrate lammps.test_experiments_compression
+    lammps.test_experiments_compression
     lammps.test_experiments_frame lammps.test_experiments_rc_wall
     lammps.test_experiments_scenes lammps.test_experiments_wall
     liggghts.test_compression            # the compression experiment in both engines

@@ -126,9 +126,10 @@ thermo          100
 """
 
 
-def lammps_loading(case, fix_options="log breaks.log", extra=""):
+def lammps_loading(case, fix_options="log breaks.log data yes", extra=""):
     """The deck up to the loaded state (before the reference states),
-    bonds turned off if the case says so; extra goes before its run command."""
+    bonds turned off if the case says so; extra goes before its run command.
+    (`data yes`: a write_data keeps the bonds' history.)"""
     c = CASES[case]
     return (mt.header() + "read_data       patch.data\n" + lammps_styles(case) +
             f"fix             m all mortar {fix_options}\n" + lammps_motion(case) + extra +
@@ -260,10 +261,15 @@ def state_from_outputs(workdir, run, engine="lammps", breaks_offset=0):
     return out
 
 
-def run_lammps_reference(case, workdir, np_=1):
-    """The whole case through lmp-mortar in one process."""
-    run = mt.run_lammps(lammps_loading(case) + reference_commands(case), workdir, np_=np_,
-                        files=lammps_files(case))
+SAVE = "write_restart   p.restart\nwrite_data      p.data\n"
+
+
+def run_lammps_reference(case, workdir, np_=1, save=False):
+    """The whole case through lmp-mortar in one process; with save, the
+    loaded state also goes to p.restart and p.data (written between the
+    loading and `run 0`, which they must not disturb)."""
+    run = mt.run_lammps(lammps_loading(case) + (SAVE if save else "") + reference_commands(case),
+                        workdir, np_=np_, files=lammps_files(case))
     return state_from_outputs(workdir, run)
 
 
@@ -347,6 +353,8 @@ def _per_atom(arr):
 
 
 def write_yaml(case, state, path, lammps_version, date):
+    """Write the reference; False (and the file untouched) when only the
+    date would change."""
     c = CASES[case]
     p = patch(case)
     lines = ["---", f"lammps_version: {lammps_version}", f"date_generated: {date}",
@@ -372,7 +380,13 @@ def write_yaml(case, state, path, lammps_version, date):
                   f"{tag}_torques: " + _per_atom(s["torques"]).rstrip("\n")]
     lines += ["run_pos: " + _per_atom(state["run"]["pos"]).rstrip("\n"),
               "run_vel: " + _per_atom(state["run"]["vel"]).rstrip("\n"), "..."]
-    Path(path).write_text("\n".join(lines) + "\n")
+    text = "\n".join(lines) + "\n"
+    old = Path(path).read_text() if Path(path).exists() else ""
+    undated = re.compile(r"^date_generated: .*$", re.M)
+    if undated.sub("", old) == undated.sub("", text):
+        return False        # the same data: keep the file and its date
+    Path(path).write_text(text)
+    return True
 
 
 def _array(text):

@@ -63,8 +63,9 @@ def generate(case, workdir):
     if problems:
         raise SystemExit(f"case {case}: not a robust reference: " + "; ".join(problems))
     date = datetime.datetime.now(datetime.timezone.utc).strftime("%a %b %d %H:%M:%S %Y")
-    rc.write_yaml(case, state, rc.yaml_path(case), rc.lammps_version(run.log), date)
-    print(f"{rc.yaml_path(case)}: {len(before)} breaks before init, {len(after)} after; "
+    changed = rc.write_yaml(case, state, rc.yaml_path(case), rc.lammps_version(run.log), date)
+    print(f"{rc.yaml_path(case)}: {'rewritten' if changed else 'unchanged'}; "
+          f"{len(before)} breaks before init, {len(after)} after; "
           f"closest bond to failure {margin:.2e}, smallest exceedance {exceed:.2e}")
 
 

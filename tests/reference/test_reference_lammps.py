@@ -23,6 +23,20 @@ mt = rc.mt
 FIRST = sorted(rc.CASES)[0]
 
 
+@pytest.fixture(scope="module")
+def lmp_runs(tmp_path_factory):
+    """lmp-mortar runs of the whole case, also saving the loaded state to
+    p.restart and p.data, once per (case, ranks): {(case, np): (dir, state)}."""
+    cache = {}
+
+    def get(case, np_):
+        if (case, np_) not in cache:
+            wd = tmp_path_factory.mktemp(f"{case}-np{np_}")
+            cache[case, np_] = (wd, rc.run_lammps_reference(case, wd, np_=np_, save=True))
+        return cache[case, np_]
+    return get
+
+
 def assert_same_breaks(got, ref):
     assert [tuple(b) for b in got] == [tuple(b) for b in ref["breaks"]]
 
@@ -49,18 +63,20 @@ def test_yaml_is_of_this_case(ref):
     assert y["init"]["energy"] > 0 and np.abs(y["init"]["torques"][:, 1]).max() > 0
 
 
-def test_lmp_mortar_one_rank(ref, tmp_path):
+def test_lmp_mortar_one_rank(ref, lmp_runs):
+    """Also: write_restart and write_data between the loading and `run 0`
+    leave the state alone (the YAML was made without them)."""
     case, y = ref
-    state = rc.run_lammps_reference(case, tmp_path)
+    _, state = lmp_runs(case, 1)
     report("1 rank", rc.compare(state, y, y["epsilon"], "lmp-mortar 1 rank"))
     assert_same_breaks(state["breaks"], y)
 
 
-def test_lmp_mortar_two_ranks(ref, tmp_path):
+def test_lmp_mortar_two_ranks(ref, lmp_runs):
     case, y = ref
-    state = rc.run_lammps_reference(case, tmp_path, np_=2)
-    assert "1 by 2 by 1 MPI processor grid" in (tmp_path / "log.lammps").read_text() or \
-        "2 by 1 by 1 MPI processor grid" in (tmp_path / "log.lammps").read_text()
+    wd, state = lmp_runs(case, 2)
+    log = (wd / "log.lammps").read_text()
+    assert "1 by 2 by 1 MPI processor grid" in log or "2 by 1 by 1 MPI processor grid" in log
     report("2 ranks", rc.compare(state, y, y["epsilon_roundoff"], "lmp-mortar 2 ranks"))
     assert_same_breaks(state["breaks"], y)
 
@@ -107,19 +123,20 @@ if state is not None:
 # restart and data files, continued in a new process
 
 
-def loaded(case, wd, np_, tail, fix_options="log breaks.log"):
-    """Run the loading and `tail` (write_restart / write_data), keep its breaks."""
-    mt.run_lammps(rc.lammps_loading(case, fix_options) + tail, wd, np_=np_,
-                  files=rc.lammps_files(case))
-    shutil.move(wd / "breaks.log", wd / "breaks.loading.log")
-    return [(b["step"], b["id1"], b["id2"], b["mode"])
-            for b in mt.parse_breaklog(wd / "breaks.loading.log")]
+def continued(lmp_runs, case, np_, tmp_path, name):
+    """Copy file `name` of the saved run to tmp_path; return the breaks of
+    the loading (steps up to init) of that run."""
+    wd, state = lmp_runs(case, np_)
+    shutil.copy(wd / name, tmp_path / name)
+    return [b for b in state["breaks"] if b[0] <= rc.CASES[case]["pre_steps"]]
 
 
 @pytest.mark.parametrize("np_", [1, 2])
-def test_read_restart(ref, tmp_path, np_):
+def test_read_restart(ref, lmp_runs, tmp_path, np_):
+    """The loaded state from p.restart in a new process: the fixes again (fix
+    move resumes from the restart), `run 0`, `run run_steps`."""
     case, y = ref
-    before = loaded(case, tmp_path, np_, "write_restart   p.restart\n")
+    before = continued(lmp_runs, case, np_, tmp_path, "p.restart")
     run = mt.run_lammps(rc.restart_deck(case), tmp_path, np_=np_, name="in.restart",
                         logname="log.restart")
     state = rc.state_from_outputs(tmp_path, run)
@@ -133,15 +150,16 @@ def test_read_restart(ref, tmp_path, np_):
 
 
 @pytest.mark.parametrize("np_", [1, 2])
-def test_write_data_read_data(ref, tmp_path, np_):
-    """write_data under `fix m all mortar data yes`, read back into a fresh
-    box (`read_data ... add append fix m NULL MortarHistory`). The step
+def test_write_data_read_data(ref, lmp_runs, tmp_path, np_):
+    """p.data (write_data under `fix m all mortar data yes`) read back into a
+    fresh box (`read_data ... add append fix m NULL MortarHistory`). The step
     count restarts at 0 (write_data does not keep it)."""
     case, y = ref
-    before = loaded(case, tmp_path, np_, "write_data      p.data\n",
-                    fix_options="log breaks.log data yes")
+    before = continued(lmp_runs, case, np_, tmp_path, "p.data")
     data = tmp_path / "p.data"
-    data.write_text(mt.without_zero_masses(data.read_text()))
+    text = data.read_text()
+    assert "\nMortarHistory\n" in text
+    data.write_text(mt.without_zero_masses(text))
     run = mt.run_lammps(rc.data_deck(case), tmp_path, np_=np_, name="in.data", logname="log.data")
     assert not [w for w in run.warnings() if "stress-free" in w]
     state = rc.state_from_outputs(tmp_path, run, breaks_offset=rc.CASES[case]["pre_steps"])

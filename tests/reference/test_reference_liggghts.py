@@ -31,14 +31,31 @@ def report(what, errors):
     print(f"{what}: " + ", ".join(f"{k} {v:.1e}" for k, v in sorted(errors.items())))
 
 
+@pytest.fixture(scope="module")
+def lig_runs(tmp_path_factory):
+    """liggghts-mortar runs of the whole case, also saving the loaded state to
+    p.restart, once per (case, ranks): {(case, np): (dir, state)}."""
+    cache = {}
+
+    def get(case, np_):
+        if (case, np_) not in cache:
+            wd = tmp_path_factory.mktemp(f"{case}-np{np_}")
+            deck = rc.liggghts_deck(case, tail="write_restart p.restart\n" +
+                                    rc.liggghts_reference_commands(case))
+            run = lg.run("liggghts", deck, wd, np_=np_)
+            cache[case, np_] = (wd, run, rc.state_from_outputs(wd, run))
+        return cache[case, np_]
+    return get
+
+
 @pytest.mark.parametrize("np_", [1, 2])
-def test_liggghts_against_the_reference(ref, tmp_path, np_):
+def test_liggghts_against_the_reference(ref, lig_runs, np_):
+    """Also: write_restart between the loading and `run 0` leaves the state alone."""
     case, y = ref
     lammps_bonds_only(case)
-    run = lg.run("liggghts", rc.liggghts_deck(case), tmp_path, np_=np_)
+    _, run, state = lig_runs(case, np_)
     if np_ == 2:
         assert "2 by 1 by 1 MPI processor grid" in run.log or "1 by 2 by 1" in run.log
-    state = rc.state_from_outputs(tmp_path, run)
     errors = rc.compare(state, y, y["epsilon_liggghts"], f"liggghts-mortar {np_} rank(s)",
                         vector_len=5)
     report(f"liggghts {np_}", errors)
@@ -46,14 +63,12 @@ def test_liggghts_against_the_reference(ref, tmp_path, np_):
 
 
 @pytest.mark.parametrize("np_", [1, 2])
-def test_liggghts_read_restart(ref, tmp_path, np_):
-    """Loading + write_restart in one liggghts-mortar, read_restart and the
-    reference states in a second one."""
+def test_liggghts_read_restart(ref, lig_runs, tmp_path, np_):
+    """The loaded state from p.restart in a second liggghts-mortar."""
     case, y = ref
     lammps_bonds_only(case)
-    lg.run("liggghts", rc.liggghts_deck(case, tail="write_restart p.restart\n"), tmp_path,
-           np_=np_)
-    shutil.move(tmp_path / "breaks.log", tmp_path / "breaks.loading.log")
+    wd, _, saved = lig_runs(case, np_)
+    shutil.copy(wd / "p.restart", tmp_path / "p.restart")
     run = lg.run("liggghts", rc.liggghts_restart_deck(case), tmp_path, np_=np_,
                  name="in.restart", logname="log.restart")
     assert "Resetting per-atom state of Fix m Style mortar" in run.log
@@ -61,6 +76,5 @@ def test_liggghts_read_restart(ref, tmp_path, np_):
     errors = rc.compare(state, y, y["epsilon_liggghts"], f"liggghts-mortar restart {np_}",
                         vector_len=5)
     report(f"liggghts restart {np_}", errors)
-    before = [(b["step"], b["id1"], b["id2"], b["mode"])
-              for b in rc.mt.parse_breaklog(tmp_path / "breaks.loading.log")]
+    before = [b for b in saved["breaks"] if b[0] <= rc.CASES[case]["pre_steps"]]
     assert before + [tuple(b) for b in state["breaks"]] == [tuple(b) for b in y["breaks"]]
