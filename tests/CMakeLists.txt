@@ -3,25 +3,33 @@ find_package(GTest REQUIRED)
 add_executable(test_mortar_law unit/test_mortar_law.cpp)
 target_link_libraries(test_mortar_law PRIVATE mortar_law GTest::gtest_main)
 include(GoogleTest)
-gtest_discover_tests(test_mortar_law PROPERTIES LABELS "unit;quick")
+gtest_discover_tests(test_mortar_law)
 # The break bookkeeping both adapters share (needs MPI, one rank).
 add_executable(test_mortar_breaks unit/test_mortar_breaks.cpp)
 target_link_libraries(test_mortar_breaks PRIVATE mortar_shared GTest::gtest)
-gtest_discover_tests(test_mortar_breaks PROPERTIES LABELS "unit;quick" ENVIRONMENT
+gtest_discover_tests(test_mortar_breaks PROPERTIES ENVIRONMENT
                      "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+# Their labels (unit, quick) are set by unit/labels.cmake, which ctest reads
+# after the discovered tests: gtest_discover_tests cannot pass a list value.
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/unit/labels.cmake)
 
 # Labels: every test has `quick` or `slow`, and its group: `unit`, `lammps`,
 # `python`, `liggghts`, `reference` (the YAML reference data, which also
 # exercise the lammps/python or liggghts routes). `ctest -L quick` is the
 # subset for every change (under 2 minutes on a 2-core machine, see
 # tests/reference/README.md for how that was measured); `slow` holds the
-# experiments and long verification runs. A new test file is quick unless
+# experiments, the closed-form verification and the hard cases. A new test file is quick unless
 # it is added to MORTAR_SLOW_TESTS.
 set(MORTAR_SLOW_TESTS
-    lammps.test_experiments_compression
-    lammps.test_experiments_frame lammps.test_experiments_rc_wall
-    lammps.test_experiments_scenes lammps.test_experiments_wall
+    # the seed's experiments (small decks)
+    lammps.test_experiments_compression lammps.test_experiments_frame
+    lammps.test_experiments_rc_wall lammps.test_experiments_scenes
+    lammps.test_experiments_wall
     liggghts.test_compression            # the compression experiment in both engines
+    # closed-form verification and hard cases (docs/verification.md): longer
+    # runs; a change of the law also shows in the quick reference tests
+    lammps.test_verify_elastic lammps.test_verify_energy_order lammps.test_verify_waves
+    lammps.test_hard_cases
     liggghts.test_contacts_crosscheck)   # stock contact models of the two engines, no mortar code
 
 function(mortar_labels test_name)
