@@ -14,7 +14,6 @@ written.
 """
 import argparse
 import datetime
-import os
 import sys
 import tempfile
 from pathlib import Path

@@ -61,6 +61,8 @@ def test_yaml_is_of_this_case(ref):
     assert intact + broken == y["nbonds"] and tension + shear == broken
     assert broken == len([b for b in y["breaks"] if b[0] <= init])
     assert y["init"]["energy"] > 0 and np.abs(y["init"]["torques"][:, 1]).max() > 0
+    turned_off = y["init"]["global_vector"][5]
+    assert (turned_off > 0) == bool(rc.CASES[case]["turn_off"]), turned_off
 
 
 def test_lmp_mortar_one_rank(ref, lmp_runs):
