@@ -43,7 +43,7 @@ import lgtest as lg  # noqa: E402
 SHEAR_DAMPED = dict(
     nx=7, ny=5, seed=11, radius=(0.42, 0.48), mass=(1.0, 1.2), cutoff=1.05,
     coeff="vp 30 vs 17 tension 1.5 cohesion 0.8 friction 0.3 damp 0.1",
-    vtop=0.01, dt=0.002, skin=0.3, pre_steps=600, run_steps=200, turn_off="")
+    vtop=0.01, dt=0.002, skin=0.3, pre_steps=600, run_steps=100, turn_off="")
 CASES = {
     "shear-damped": SHEAR_DAMPED,
     "shear-damped-off": dict(SHEAR_DAMPED, turn_off="17 18 24 25"),

@@ -144,7 +144,7 @@ def test_read_restart(ref, lmp_runs, tmp_path, np_):
     state = rc.state_from_outputs(tmp_path, run)
     # 1 rank: the same operations in the same order, bit for bit; except
     # with bonds turned off again after the restart, where the "run" state
-    # differs at round-off (2e-11, cause not found; the "init" state is
+    # differs at round-off (1e-11, as after read_data; cause not found; the "init" state is
     # identical)
     eps = y["epsilon"] if np_ == 1 and not rc.CASES[case]["turn_off"] else y["epsilon_roundoff"]
     report(f"restart {np_}", rc.compare(state, y, eps, f"read_restart, {np_} rank(s)"))
