@@ -157,12 +157,14 @@ def reference_commands(case, dump=True):
 
 
 def restart_deck(case):
-    """Continue from p.restart in a new process."""
+    """Continue from p.restart in a new process. The fixes come before any
+    delete_bonds: that command calls lmp->init(), after which LAMMPS drops
+    the restart state of fixes not yet defined (fix move would start afresh)."""
     return ("read_restart    p.restart\ncomm_modify     vel yes\n" +
             "neighbor        {skin!r} bin\nneigh_modify    delay 0 every 1 check yes\n".format(
                 skin=CASES[case]["skin"]) +
-            "fix             m all mortar log breaks.log\n" + turn_off_commands(case) +
-            lammps_motion(case) + reference_commands(case))
+            "fix             m all mortar log breaks.log\n" + lammps_motion(case) +
+            turn_off_commands(case) + reference_commands(case))
 
 
 def data_deck(case):

@@ -141,12 +141,11 @@ def test_read_restart(ref, lmp_runs, tmp_path, np_):
     before = continued(lmp_runs, case, np_, tmp_path, "p.restart")
     run = mt.run_lammps(rc.restart_deck(case), tmp_path, np_=np_, name="in.restart",
                         logname="log.restart")
+    # every fix took its state back (fix move too: defined before delete_bonds)
+    assert "Unused restart file" not in run.log
     state = rc.state_from_outputs(tmp_path, run)
-    # 1 rank: the same operations in the same order, bit for bit; except
-    # with bonds turned off again after the restart, where the "run" state
-    # differs at round-off (1e-11, as after read_data; cause not found; the "init" state is
-    # identical)
-    eps = y["epsilon"] if np_ == 1 and not rc.CASES[case]["turn_off"] else y["epsilon_roundoff"]
+    # 1 rank: the same operations in the same order, bit for bit
+    eps = y["epsilon"] if np_ == 1 else y["epsilon_roundoff"]
     report(f"restart {np_}", rc.compare(state, y, eps, f"read_restart, {np_} rank(s)"))
     assert_same_breaks(before + state["breaks"], y)
 
