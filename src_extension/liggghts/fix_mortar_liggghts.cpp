@@ -13,7 +13,9 @@
 #include "group.h"
 #include "memory.h"
 #include "modify.h"
+#include "neigh_list.h"
 #include "neighbor.h"
+#include "pair.h"
 #include "output.h"
 #include "update.h"
 
@@ -353,6 +355,41 @@ void FixMortar::min_setup(int vflag)
 void FixMortar::post_force(int vflag)
 {
   compute_bonds(false, vflag);
+  drop_separated_histories();
+}
+
+/* LIGGGHTS keeps the tangential history of a contact whose discs no longer
+   overlap until the next neighbour-list build (pair_gran_base.h zeroes it
+   only in surfacesClose(), which it never calls for spheres with the
+   default contact distance), so a pair that parts and touches again within
+   one neighbour interval resumes its old tangential spring; LAMMPS zeroes
+   it at once. A mortar bond's pieces part and touch again all the time once
+   it has broken, so the fix zeroes the history of every pair that does not
+   overlap after the pair style has run, as LAMMPS's granular styles do. */
+
+void FixMortar::drop_separated_histories()
+{
+  Pair *pair = force->pair;
+  if (!pair || !pair->list || !pair->listgranhistory) return;
+  NeighList *list = pair->list, *history = pair->listgranhistory;
+  const int dnum = history->dnum;
+  if (dnum <= 0 || !history->firstdouble) return;
+  double **x = atom->x;
+  double *radius = atom->radius;
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    const int *jlist = list->firstneigh[i];
+    double *values = history->firstdouble[i];
+    int *touching = history->firstneigh ? history->firstneigh[i] : NULL;
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+      const double radsum = radius[i] + radius[j];
+      if (dx * dx + dy * dy + dz * dz < radsum * radsum) continue;
+      std::fill(values + dnum * jj, values + dnum * (jj + 1), 0.0);
+      if (touching) touching[jj] = 0;
+    }
+  }
 }
 
 void FixMortar::min_post_force(int vflag)

@@ -118,6 +118,7 @@ class FixMortar : public LAMMPS_NS::Fix {
   void parse_bond_coeff(int narg, char **arg);
   void add_create_request(int narg, char **arg);
   void adopt_data_file_bonds();
+  void drop_separated_histories();
   void create_bonds();
   void refresh_springs();
   void build_store();

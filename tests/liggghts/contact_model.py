@@ -49,10 +49,12 @@ WALL_CONTACT_RADIUS = LAMMPS_VERSION > 20210929
 
 
 def simulate(model, atoms, c, dt, nsteps, every=1, floor=None, gravity=0.0, skin=None,
-             wall_contact_radius=None):
+             wall_contact_radius=None, drop_separated=False):
     """atoms: list of dicts (x, y, r, m, vx, vy, wz); c: kn kt gn gt mu;
     floor: y of a horizontal wall; gravity: g along -y; skin: the neighbour
-    skin of the engine run (needed for LIGGGHTS's history, (3) above).
+    skin of the engine run (needed for LIGGGHTS's history, (3) above);
+    drop_separated: the pairs' history follows LAMMPS's rule (3) whatever the
+    model (LIGGGHTS with fix mortar, which zeroes it).
     Returns {step: (x (n,2), v (n,2), w (n,))} every `every` steps."""
     # the LAMMPS wall law: None = the one of the LAMMPS under test
     wall_scaled = WALL_CONTACT_RADIUS if wall_contact_radius is None else wall_contact_radius
@@ -150,7 +152,7 @@ def simulate(model, atoms, c, dt, nsteps, every=1, floor=None, gravity=0.0, skin
         r = np.hypot(*d)
         radsum = R[i] + R[j]
         if r >= radsum:
-            if model == "lammps":
+            if model == "lammps" or drop_separated:
                 shear.pop((i, j), None)
             return
         en = d / r

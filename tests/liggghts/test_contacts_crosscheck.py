@@ -188,3 +188,29 @@ def test_pile_collapse(tmp_path):
               f"LAMMPS law with the 29Sep2021 wall {y_old:.5g}")
         assert ycm["lammps"] < ycm["liggghts"]
         assert abs(y_old - ycm["liggghts"]) < 0.03 * y_old, (y_old, ycm)
+
+
+def test_fix_mortar_drops_the_history_of_separated_pairs(tmp_path):
+    """The collapsing pile again, in LIGGGHTS with a fix mortar (no bonds):
+    the fix zeroes the tangential history of every pair that no longer
+    overlaps, LAMMPS's rule (3), so that pieces of a broken specimen that part
+    and touch again do not resume a stale spring. The run then follows the
+    LIGGGHTS law with that rule to round-off, and not the plain LIGGGHTS law
+    (the scene exercises the rule)."""
+    kn = 1e5
+    c = contact(kn, 0.3, 0.4)
+    dt = math.pi / math.sqrt(kn / (M / 2)) / 40
+    nsteps = 1900
+    atoms = pile()
+    skin = 0.2 * R
+    scene = lg.Scene(atoms, ((-0.1, -0.01), (0.1, 0.2)), dt, contact=c, gravity=9.81,
+                     floor=0.0, skin=skin, coeffs={1: "kn 1 ks 1"}, bonds=[])
+    lg.run("liggghts", lg.liggghts_deck(scene, f"run {nsteps}", dump_every=20),
+           tmp_path / "liggghts")
+    frames = lg.dump_frames(tmp_path / "liggghts" / "atoms.dump")
+    dropped = cm.simulate("liggghts", atoms, c, dt, nsteps, every=20, floor=0.0, gravity=9.81,
+                          skin=skin, drop_separated=True)
+    assert deviation(frames, dropped, R, R) < 1e-9
+    stale = cm.simulate("liggghts", atoms, c, dt, nsteps, every=20, floor=0.0, gravity=9.81,
+                        skin=skin)
+    assert deviation(frames, stale, R, R) > 1e-6

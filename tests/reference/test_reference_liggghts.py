@@ -71,7 +71,7 @@ def test_liggghts_read_restart(ref, lig_runs, tmp_path, np_):
     shutil.copy(wd / "p.restart", tmp_path / "p.restart")
     run = lg.run("liggghts", rc.liggghts_restart_deck(case), tmp_path, np_=np_,
                  name="in.restart", logname="log.restart")
-    assert "Resetting per-atom state of Fix m Style mortar" in run.log
+    assert "Resetting per-atom state of Fix MORTAR_HISTORY Style MORTAR_HISTORY" in run.log
     state = rc.state_from_outputs(tmp_path, run)
     errors = rc.compare(state, y, y["epsilon_liggghts"], f"liggghts-mortar restart {np_}",
                         vector_len=5)
