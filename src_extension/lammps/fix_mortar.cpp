@@ -30,7 +30,7 @@ using namespace FixConst;
 static constexpr int BREAK_COLUMNS = mortar::kBreakColumns;
 
 FixMortar::FixMortar(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), history(nullptr), dtcheck(DtCheck::warn), breaks_every(0),
+    Fix(lmp, narg, arg), history(nullptr), dtcheck(mortar::DtCheck::warn), breaks_every(0),
     bonds_every(0), check_every(100), coordination(nullptr), max_coordination(0),
     vector_step(-1)
 {
@@ -47,43 +47,18 @@ FixMortar::FixMortar(LAMMPS *lmp, int narg, char **arg) :
     error->all(FLERR, "fix {} mortar: the atom style has no bonds: use 'atom_style hybrid "
                       "sphere bond'", id);
 
-  bool append = false;
-  std::string log_path;
-  wd_section = 0;    // `data yes`: the MortarHistory section in data files
-  for (int iarg = 3; iarg < narg; iarg += 2) {
-    if (iarg + 1 >= narg)
-      error->all(FLERR, "fix {} mortar: keyword '{}' needs a value", id, arg[iarg]);
-    const char *key = arg[iarg], *val = arg[iarg + 1];
-    if (strcmp(key, "dtcheck") == 0) {
-      if (strcmp(val, "warn") == 0) dtcheck = DtCheck::warn;
-      else if (strcmp(val, "error") == 0) dtcheck = DtCheck::error;
-      else if (strcmp(val, "off") == 0) dtcheck = DtCheck::off;
-      else error->all(FLERR, "fix {} mortar: dtcheck must be warn, error or off, got '{}'", id, val);
-    } else if (strcmp(key, "log") == 0) {
-      log_path = val;
-    } else if (strcmp(key, "append") == 0) {
-      if (strcmp(val, "yes") == 0) append = true;
-      else if (strcmp(val, "no") == 0) append = false;
-      else error->all(FLERR, "fix {} mortar: append must be yes or no, got '{}'", id, val);
-    } else if (strcmp(key, "breaks") == 0 || strcmp(key, "bonds") == 0) {
-      const int every = utils::inumeric(FLERR, val, false, lmp);
-      if (every <= 0)
-        error->all(FLERR, "fix {} mortar: {} needs a positive number of steps, got {}", id, key,
-                   val);
-      (strcmp(key, "breaks") == 0 ? breaks_every : bonds_every) = every;
-    } else if (strcmp(key, "data") == 0) {
-      if (strcmp(val, "yes") == 0) wd_section = 1;
-      else if (strcmp(val, "no") == 0) wd_section = 0;
-      else error->all(FLERR, "fix {} mortar: data must be yes or no, got '{}'", id, val);
-    } else if (strcmp(key, "check") == 0) {
-      check_every = utils::inumeric(FLERR, val, false, lmp);
-      if (check_every < 0)
-        error->all(FLERR, "fix {} mortar: check needs a number of steps >= 0 (0 = off), got {}",
-                   id, val);
-    } else
-      error->all(FLERR, "fix {} mortar: unknown keyword '{}' (expected dtcheck, log, append, "
-                        "breaks, bonds, check, data)", id, key);
+  mortar::FixOptions options;
+  try {
+    options = mortar::parse_fix_options(std::vector<std::string>(arg + 3, arg + narg),
+                                        fmt::format("fix {} mortar", id), {"data"});
+  } catch (mortar::InputError &e) {
+    error->all(FLERR, e.what());
   }
+  dtcheck = options.dtcheck;
+  breaks_every = options.breaks_every;
+  bonds_every = options.bonds_every;
+  check_every = options.check_every;
+  wd_section = options.data ? 1 : 0;    // the MortarHistory section in data files
 
   vector_flag = 1;
   size_vector = 6;
@@ -101,10 +76,10 @@ FixMortar::FixMortar(LAMMPS *lmp, int narg, char **arg) :
   std::fill(vector_cache, vector_cache + 6, 0.0);
 
   breaks.keep_rows(breaks_every > 0);
-  if (!log_path.empty()) {
-    const std::string problem = breaks.log_to(log_path, append, comm->me == 0);
+  if (!options.log.empty()) {
+    const std::string problem = breaks.log_to(options.log, options.append, comm->me == 0);
     if (!problem.empty())
-      error->one(FLERR, "fix {} mortar: cannot open breakage log '{}': {}", id, log_path,
+      error->one(FLERR, "fix {} mortar: cannot open breakage log '{}': {}", id, options.log,
                  problem);
   }
 }
@@ -314,9 +289,9 @@ void FixMortar::check_timestep()
     if (vpmax > 0.0) msg += mortar::seed_bound_text(dmin_all / vpmax);
     utils::logmesg(lmp, msg + "\n");
   }
-  if (dtcheck == DtCheck::off || !(dt > dtc)) return;
+  if (dtcheck == mortar::DtCheck::off || !(dt > dtc)) return;
   const std::string problem = mortar::timestep_problem(id, dt, dtc);
-  if (dtcheck == DtCheck::error) error->all(FLERR, problem);
+  if (dtcheck == mortar::DtCheck::error) error->all(FLERR, problem);
   if (comm->me == 0) error->warning(FLERR, problem);
 }
 

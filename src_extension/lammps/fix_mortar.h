@@ -16,6 +16,7 @@ FixStyle(mortar,FixMortar);
 
 #include "fix.h"
 #include "mortar_breaks.h"
+#include "mortar_fix_options.h"
 
 #include <cstdio>
 #include <string>
@@ -27,7 +28,6 @@ class FixMortarHistory;
 
 class FixMortar : public Fix {
  public:
-  enum class DtCheck { off, warn, error };
   static constexpr const char *kSection = "MortarHistory";
 
   FixMortar(class LAMMPS *, int, char **);
@@ -61,7 +61,7 @@ class FixMortar : public Fix {
 
  private:
   FixMortarHistory *history;
-  DtCheck dtcheck;
+  mortar::DtCheck dtcheck;
   int breaks_every, bonds_every;
   int check_every;    // steps between checks for non-finite atom state (0 = off)
   mortar::BreakBook breaks;

@@ -51,7 +51,7 @@ static std::string format(const char *fmt, ...)
 FixMortar::FixMortar(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), nbondtypes(1), h(NULL),
     reach_(0.0), fbuf(NULL), maxfbuf(0), coordination(NULL), maxcoord(0), commflag(COMM_FORCE),
-    energy_(0.0), energy_step(-1), dtcheck(DtCheck::warn), breaks_every(0),
+    energy_(0.0), energy_step(-1), dtcheck(mortar::DtCheck::warn), breaks_every(0),
     bonds_every(0), check_every(100),
     dtcrit_step(-1), dtcrit_value(0.0)
 {
@@ -72,50 +72,20 @@ FixMortar::FixMortar(LAMMPS *lmp, int narg, char **arg) :
     fail_all(format("fix %s mortar requires an atom map to find bond partners: add "
                     "'atom_modify map array' before the box is created", id));
 
-  bool append = false;
-  std::string log_path;
-  for (int iarg = 3; iarg < narg; iarg += 2) {
-    if (iarg + 1 >= narg)
-      fail_all(format("fix %s mortar: keyword '%s' needs a value", id, arg[iarg]));
-    const char *key = arg[iarg], *val = arg[iarg + 1];
-    if (strcmp(key, "bondtypes") == 0) {
-      char *end = NULL;
-      const long n = strtol(val, &end, 10);
-      if (*end != '\0' || n < 1 || n > 1000)
-        fail_all(format("fix %s mortar: bondtypes must be an integer from 1 to 1000, got '%s'", id,
-                        val));
-      nbondtypes = static_cast<int>(n);
-    } else if (strcmp(key, "dtcheck") == 0) {
-      if (strcmp(val, "warn") == 0) dtcheck = DtCheck::warn;
-      else if (strcmp(val, "error") == 0) dtcheck = DtCheck::error;
-      else if (strcmp(val, "off") == 0) dtcheck = DtCheck::off;
-      else fail_all(format("fix %s mortar: dtcheck must be warn, error or off, got '%s'", id, val));
-    } else if (strcmp(key, "log") == 0) {
-      log_path = val;
-    } else if (strcmp(key, "append") == 0) {
-      if (strcmp(val, "yes") == 0) append = true;
-      else if (strcmp(val, "no") == 0) append = false;
-      else fail_all(format("fix %s mortar: append must be yes or no, got '%s'", id, val));
-    } else if (strcmp(key, "breaks") == 0 || strcmp(key, "bonds") == 0) {
-      char *end = NULL;
-      const long every = strtol(val, &end, 10);
-      if (*end != '\0' || every <= 0 || every > 1000000000L)
-        fail_all(format("fix %s mortar: %s needs a positive number of steps, got '%s'", id, key,
-                        val));
-      (strcmp(key, "breaks") == 0 ? breaks_every : bonds_every) = static_cast<int>(every);
-    } else if (strcmp(key, "check") == 0) {
-      char *end = NULL;
-      const long every = strtol(val, &end, 10);
-      if (*end != '\0' || every < 0 || every > 1000000000L)
-        fail_all(format("fix %s mortar: check needs a number of steps >= 0 (0 = off), got '%s'",
-                        id, val));
-      check_every = static_cast<int>(every);
-    } else
-      fail_all(format("fix %s mortar: unknown keyword '%s' (expected bondtypes, dtcheck, log, "
-                      "append, breaks, bonds, check; bond coefficients and bond creation go in "
-                      "'fix_modify %s bond_coeff ...' and 'fix_modify %s create_bonds ...')",
-                      id, key, id, id));
+  mortar::FixOptions options;
+  try {
+    options = mortar::parse_fix_options(
+        std::vector<std::string>(arg + 3, arg + narg), format("fix %s mortar", id), {"bondtypes"},
+        format("; bond coefficients and bond creation go in 'fix_modify %s bond_coeff ...' and "
+               "'fix_modify %s create_bonds ...'", id, id));
+  } catch (mortar::InputError &e) {
+    fail_all(e.what());
   }
+  nbondtypes = options.bondtypes;
+  dtcheck = options.dtcheck;
+  breaks_every = options.breaks_every;
+  bonds_every = options.bonds_every;
+  check_every = options.check_every;
   coeff.assign(nbondtypes + 1, Coeff());
 
   restart_global = 1;
@@ -138,11 +108,11 @@ FixMortar::FixMortar(LAMMPS *lmp, int narg, char **arg) :
 
 
   breaks.keep_rows(breaks_every > 0);
-  if (!log_path.empty()) {
-    const std::string problem = breaks.log_to(log_path, append, comm->me == 0);
+  if (!options.log.empty()) {
+    const std::string problem = breaks.log_to(options.log, options.append, comm->me == 0);
     if (!problem.empty())
-      fail_one(format("fix %s mortar: cannot open breakage log '%s': %s", id, log_path.c_str(),
-                      problem.c_str()));
+      fail_one(format("fix %s mortar: cannot open breakage log '%s': %s", id,
+                      options.log.c_str(), problem.c_str()));
   }
 }
 
@@ -877,9 +847,9 @@ void FixMortar::check_timestep()
   // the same line at every setup: print it when it changes
   if (msg != last_setup_message) message(msg);
   last_setup_message = msg;
-  if (dtcheck == DtCheck::off || !(dt > dtc)) return;
+  if (dtcheck == mortar::DtCheck::off || !(dt > dtc)) return;
   const std::string problem = mortar::timestep_problem(id, dt, dtc);
-  if (dtcheck == DtCheck::error) fail_all(problem);
+  if (dtcheck == mortar::DtCheck::error) fail_all(problem);
   if (comm->me == 0) error->warning(FLERR, problem.c_str());
 }
 

@@ -23,6 +23,7 @@
 #include "fix.h"
 #include "mortar_breaks.h"
 #include "mortar_coeff.h"
+#include "mortar_fix_options.h"
 #include "fix_mortar_history_liggghts.h"
 #include "mortar_law.h"
 
@@ -42,7 +43,6 @@ class FixMortar : public LAMMPS_NS::Fix {
     US = FixMortarHistory::US, KN = FixMortarHistory::KN, KS = FixMortarHistory::KS,
     CN = FixMortarHistory::CN, CS = FixMortarHistory::CS, NSLOT = FixMortarHistory::NSLOT
   };
-  enum class DtCheck { off, warn, error };
 
   // Coefficients of one bond type: the keywords of LAMMPS's bond_coeff
   // mortar, parsed by the shared code (mortar_coeff.h).
@@ -105,7 +105,7 @@ class FixMortar : public LAMMPS_NS::Fix {
   double energy_;              // bond energy of this rank's bonds, last evaluation
   bigint energy_step;
 
-  DtCheck dtcheck;
+  mortar::DtCheck dtcheck;
   int breaks_every, bonds_every;
   int check_every;             // steps between checks for non-finite atom state (0 = off)
 
