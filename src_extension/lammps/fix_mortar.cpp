@@ -273,26 +273,15 @@ void FixMortar::check_timestep()
   const double dtc = critical_timestep();
   vector_cache[4] = dtc;
 
-  // The seed's eq. (3): dt < Dmin / Vp, for bond types given by wave speed.
   const BondMortar *bond = static_cast<BondMortar *>(force->bond);
-  double vpmax = 0.0;
-  for (int t = 1; t <= atom->nbondtypes; t++)
-    if (bond->coeff_of(t).speeds) vpmax = std::max(vpmax, bond->coeff_of(t).vp);
-  double dmin = std::numeric_limits<double>::infinity(), dmin_all;
-  for (int i = 0; i < atom->nlocal; i++) dmin = std::min(dmin, 2.0 * atom->radius[i]);
-  MPI_Allreduce(&dmin, &dmin_all, 1, MPI_DOUBLE, MPI_MIN, world);
-
-  const double dt = update->dt;
-  if (comm->me == 0) {
-    std::string msg = mortar::timestep_report(id, static_cast<long long>(vector_cache[0]),
-                                              static_cast<long long>(vector_cache[1]), dt, dtc);
-    if (vpmax > 0.0) msg += mortar::seed_bound_text(dmin_all / vpmax);
-    utils::logmesg(lmp, msg + "\n");
-  }
-  if (dtcheck == mortar::DtCheck::off || !(dt > dtc)) return;
-  const std::string problem = mortar::timestep_problem(id, dt, dtc);
-  if (dtcheck == mortar::DtCheck::error) error->all(FLERR, problem);
-  if (comm->me == 0) error->warning(FLERR, problem);
+  std::vector<mortar::BondCoeff> coeffs(atom->nbondtypes + 1);
+  for (int t = 1; t <= atom->nbondtypes; t++) coeffs[t] = bond->coeff_of(t);
+  const mortar::TimestepVerdict v = mortar::judge_timestep(
+      id, static_cast<long long>(vector_cache[0]), static_cast<long long>(vector_cache[1]),
+      update->dt, dtc, coeffs, atom->radius, atom->nlocal, dtcheck, world);
+  if (comm->me == 0) utils::logmesg(lmp, v.report + "\n");
+  if (v.stop) error->all(FLERR, v.problem);
+  if (!v.problem.empty() && comm->me == 0) error->warning(FLERR, v.problem);
 }
 
 /* A bond whose partner is beyond the ghost cutoff cannot be computed:

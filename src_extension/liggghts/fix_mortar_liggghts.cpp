@@ -830,27 +830,16 @@ void FixMortar::check_timestep()
   dtcrit_value = dtc;
   dtcrit_step = update->ntimestep;
 
-  double vpmax = 0.0;
-  for (int t = 1; t <= nbondtypes; t++)
-    if (coeff[t].speeds) vpmax = std::max(vpmax, coeff[t].vp);
-  double dmin = std::numeric_limits<double>::infinity(), dmin_all;
-  for (int i = 0; i < atom->nlocal; i++) dmin = std::min(dmin, 2.0 * atom->radius[i]);
-  MPI_Allreduce(&dmin, &dmin_all, 1, MPI_DOUBLE, MPI_MIN, world);
-
-  const double dt = update->dt;
   const bigint intact = count_intact();
-  std::string msg = mortar::timestep_report(id, static_cast<long long>(intact),
-                                            static_cast<long long>(h->broken_tension + h->broken_shear),
-                                            dt, dtc);
-  if (vpmax > 0.0) msg += mortar::seed_bound_text(dmin_all / vpmax);
+  const mortar::TimestepVerdict v = mortar::judge_timestep(
+      id, static_cast<long long>(intact), static_cast<long long>(h->broken_tension + h->broken_shear),
+      update->dt, dtc, coeff, atom->radius, atom->nlocal, dtcheck, world);
   // decks that loop over short runs (LIGGGHTS has no fix halt) would repeat
   // the same line at every setup: print it when it changes
-  if (msg != last_setup_message) message(msg);
-  last_setup_message = msg;
-  if (dtcheck == mortar::DtCheck::off || !(dt > dtc)) return;
-  const std::string problem = mortar::timestep_problem(id, dt, dtc);
-  if (dtcheck == mortar::DtCheck::error) fail_all(problem);
-  if (comm->me == 0) error->warning(FLERR, problem.c_str());
+  if (v.report != last_setup_message) message(v.report);
+  last_setup_message = v.report;
+  if (v.stop) fail_all(v.problem);
+  if (!v.problem.empty() && comm->me == 0) error->warning(FLERR, v.problem.c_str());
 }
 
 double FixMortar::compute_scalar()

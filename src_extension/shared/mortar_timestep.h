@@ -5,12 +5,17 @@
 #ifndef MORTAR_TIMESTEP_H
 #define MORTAR_TIMESTEP_H
 
+#include "mortar_coeff.h"
+#include "mortar_fix_options.h"
 #include "mortar_law.h"
+
+#include <mpi.h>
 
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <string>
+#include <vector>
 
 namespace mortar {
 
@@ -74,6 +79,37 @@ inline std::string timestep_problem(const std::string &fix_id, double dt, double
          detail::text(" mortar: timestep %.6g exceeds the critical time step %.6g of the bond "
                       "network (ratio %.3g); reduce the timestep",
                       dt, dt_crit, dt / dt_crit);
+}
+
+// What fix mortar says at setup about the time step (collective: the
+// smallest disc of all ranks): the report line, and the problem when dt
+// exceeds the critical time step, which `dtcheck` makes a warning or an
+// error (`stop`). The seed's eq. (3) Dmin/Vp is added for the bond types
+// given by wave speeds (coeffs[1..]).
+struct TimestepVerdict {
+  std::string report, problem;
+  bool stop = false;
+};
+
+inline TimestepVerdict judge_timestep(const std::string &fix_id, long long intact, long long broken,
+                                      double dt, double dt_crit,
+                                      const std::vector<BondCoeff> &coeffs, const double *radius,
+                                      int nlocal, DtCheck dtcheck, MPI_Comm world)
+{
+  double vpmax = 0.0;
+  for (size_t t = 1; t < coeffs.size(); t++)
+    if (coeffs[t].speeds && coeffs[t].vp > vpmax) vpmax = coeffs[t].vp;
+  double dmin = std::numeric_limits<double>::infinity(), dmin_all = dmin;
+  for (int i = 0; i < nlocal; i++) dmin = 2.0 * radius[i] < dmin ? 2.0 * radius[i] : dmin;
+  MPI_Allreduce(&dmin, &dmin_all, 1, MPI_DOUBLE, MPI_MIN, world);
+  TimestepVerdict v;
+  v.report = timestep_report(fix_id, intact, broken, dt, dt_crit);
+  if (vpmax > 0.0) v.report += seed_bound_text(dmin_all / vpmax);
+  if (dtcheck != DtCheck::off && dt > dt_crit) {
+    v.problem = timestep_problem(fix_id, dt, dt_crit);
+    v.stop = dtcheck == DtCheck::error;
+  }
+  return v;
 }
 
 }    // namespace mortar
