@@ -28,7 +28,7 @@ PACKAGES=(
   lammps liblammps-dev openmpi-bin libopenmpi-dev
   cmake g++ make pkg-config libgtest-dev googletest
   python3 python3-lammps python3-numpy python3-matplotlib python3-mdanalysis
-  python3-pytest python3-tqdm python3-networkx ffmpeg dpkg-dev
+  python3-pytest python3-tqdm python3-networkx python3-yaml ffmpeg dpkg-dev
   python3-pip python3-setuptools python3-venv
   liggghts libliggghts-dev
 )
