@@ -328,21 +328,21 @@ void FixMortar::check_reach()
 
 void FixMortar::report_fresh_bonds()
 {
-  bigint counts[2] = {history->fresh_bonds, history->atoms_created}, all[2] = {0, 0};
+  bigint counts[2] = {history->fresh_bonds, history->atoms_from_data}, all[2] = {0, 0};
   MPI_Allreduce(counts, all, 2, MPI_LMP_BIGINT, MPI_SUM, world);
   if (all[0] > 0 && all[1] > 0 && !history->history_section_read && comm->me == 0)
     error->warning(FLERR,
                    "fix {} mortar: {} bonds start stress-free (reference length = their current "
-                   "length): they belong to atoms created since the last run (read_data, "
-                   "create_atoms) and have no history. Right for a new specimen; to continue a "
-                   "run from a data file, write it with write_data under 'fix ... mortar data yes' "
-                   "and read it with 'read_data FILE ... fix {} NULL {}'",
+                   "length): read_data gave them without a MortarHistory section. Right for a new "
+                   "specimen (a packing builder's file); to continue a run from a data file, "
+                   "write it with write_data under 'fix ... mortar data yes' and read it with "
+                   "'read_data FILE ... fix {} NULL {}'",
                    id, all[0], id, kSection);
   else if (all[0] > 0 && comm->me == 0)
     utils::logmesg(lmp, fmt::format("fix {} mortar: {} new bonds (stress-free at their current "
                                     "length)\n", id, all[0]));
   history->fresh_bonds = 0;
-  history->atoms_created = 0;
+  history->atoms_from_data = 0;
   history->history_section_read = false;
 }
 

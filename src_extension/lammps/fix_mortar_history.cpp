@@ -30,7 +30,7 @@ using mortar::US;
 
 FixMortarHistory::FixMortarHistory(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), records_(nullptr), capacity(std::max(1, atom->bond_per_atom)),
-    advanced(false), positions_fresh(false), section_line(0)
+    advanced(false), positions_fresh(false), section_line(0), nbonds_seen(0)
 {
   if (narg != 3 || strcmp(id, kId) != 0)
     error->all(FLERR, "fix {} is internal to the mortar styles and created by them; do not "
@@ -283,6 +283,7 @@ void FixMortarHistory::post_run()
   write_back_impl(true);
   positions_fresh = store_.valid;
   compact();
+  nbonds_seen = atom->nbonds;
 }
 
 /* After the setup's neighbour build, with ghosts in place: make the
@@ -300,6 +301,7 @@ void FixMortarHistory::setup_post_neighbor()
   check_duplicates();
   apply_moves();
   store_.valid = false;
+  nbonds_seen = atom->nbonds;
 }
 
 void FixMortarHistory::match_all()
@@ -398,7 +400,7 @@ void FixMortarHistory::copy_arrays(int i, int j, int)
 void FixMortarHistory::set_arrays(int i)
 {
   std::fill(records_[i], records_[i] + width(), 0.0);
-  if (update->whichflag == 0) atoms_created++;
+  if (update->whichflag == 0 && atom->nbonds > nbonds_seen) atoms_from_data++;
 }
 
 int FixMortarHistory::pack_exchange(int i, double *buf)

@@ -90,9 +90,10 @@ class FixMortarHistory : public Fix {
   bigint broken_tension = 0, broken_shear = 0;
   // Bonds found new (no record) when the store was last built, on this rank.
   bigint fresh_bonds = 0;
-  // Atoms created between runs (read_data, create_atoms) since the last
-  // setup, on this rank.
-  bigint atoms_created = 0;
+  // Atoms read by read_data together with bonds since the last setup, on
+  // this rank (read_data raises atom->nbonds before it reads the atoms;
+  // create_atoms does not, and create_bonds comes after its atoms).
+  bigint atoms_from_data = 0;
   bool history_section_read = false;
 
   // Data-file section (fix mortar forwards write_data and read_data to these).
@@ -109,6 +110,9 @@ class FixMortarHistory : public Fix {
   bool positions_fresh; // DX, DY of the records match the current positions
   std::vector<double> scratch;
   int section_line;     // line of the data-file section being read (1-based)
+  // atom->nbonds at the last setup or run end (0 at creation: bonds that
+  // exist before the history does came from a data file or a restart)
+  bigint nbonds_seen;
   struct SectionEntry {
     int line;
     tagint id1, id2;
