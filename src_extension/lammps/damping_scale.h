@@ -6,6 +6,7 @@
 #ifndef MORTAR_DAMPING_SCALE_H
 #define MORTAR_DAMPING_SCALE_H
 
+#include "mortar_damping_scale.h"
 #include "pointers.h"
 
 #include <string>
@@ -26,9 +27,7 @@ class DampingScale : protected Pointers {
 
  private:
   std::string name;
-  enum class Style { none, type, variable } style = Style::none;
-  std::vector<double> by_type;
-  std::string variable;
+  mortar::DampingScaleSpec spec;
   int ivariable = -1;
   std::vector<double> per_atom;
 };

@@ -70,17 +70,11 @@ void MortarFixDampingCundall::min_setup(int vflag)
 
 void MortarFixDampingCundall::post_force(int)
 {
-  double **v = atom->v, **f = atom->f, **omega = atom->omega, **torque = atom->torque;
   const int *mask = atom->mask;
   scale.compute(igroup);
-  for (int i = 0; i < atom->nlocal; i++) {
-    if (!(mask[i] & groupbit)) continue;
-    const double s = scale.of(i), gl = gamma_l * s, ga = gamma_a * s;
-    for (int k = 0; k < 3; k++) {
-      f[i][k] *= mortar::cundall_factor(gl, f[i][k], v[i][k]);
-      torque[i][k] *= mortar::cundall_factor(ga, torque[i][k], omega[i][k]);
-    }
-  }
+  mortar::apply_cundall(
+      atom->nlocal, gamma_l, gamma_a, atom->v, atom->f, atom->omega, atom->torque,
+      [&](int i) { return (mask[i] & groupbit) != 0; }, [&](int i) { return scale.of(i); });
 }
 
 void MortarFixDampingCundall::min_post_force(int vflag)

@@ -50,14 +50,11 @@ void MortarFixViscousSphere::min_setup(int vflag)
 
 void MortarFixViscousSphere::post_force(int)
 {
-  double **omega = atom->omega, **torque = atom->torque;
   const int *mask = atom->mask;
   scale.compute(igroup);
-  for (int i = 0; i < atom->nlocal; i++) {
-    if (!(mask[i] & groupbit)) continue;
-    const double g = gamma * scale.of(i);
-    for (int k = 0; k < 3; k++) torque[i][k] += mortar::viscous_torque(g, omega[i][k]);
-  }
+  mortar::apply_viscous_torque(
+      atom->nlocal, gamma, atom->omega, atom->torque,
+      [&](int i) { return (mask[i] & groupbit) != 0; }, [&](int i) { return scale.of(i); });
 }
 
 void MortarFixViscousSphere::min_post_force(int vflag)

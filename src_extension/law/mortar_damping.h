@@ -36,6 +36,33 @@ inline double viscous_torque(double gamma, double omega)
   return -gamma * omega;
 }
 
+// The laws applied to the atoms of a group, on the engines' per-atom arrays
+// of 3 values: `in_group(i)` selects, `scale(i)` multiplies the coefficients.
+template <typename InGroup, typename Scale>
+void apply_viscous_torque(int nlocal, double gamma, double **omega, double **torque,
+                          InGroup in_group, Scale scale)
+{
+  for (int i = 0; i < nlocal; i++) {
+    if (!in_group(i)) continue;
+    const double g = gamma * scale(i);
+    for (int k = 0; k < 3; k++) torque[i][k] += viscous_torque(g, omega[i][k]);
+  }
+}
+
+template <typename InGroup, typename Scale>
+void apply_cundall(int nlocal, double gamma_l, double gamma_a, double **v, double **f,
+                   double **omega, double **torque, InGroup in_group, Scale scale)
+{
+  for (int i = 0; i < nlocal; i++) {
+    if (!in_group(i)) continue;
+    const double s = scale(i), gl = gamma_l * s, ga = gamma_a * s;
+    for (int k = 0; k < 3; k++) {
+      f[i][k] *= cundall_factor(gl, f[i][k], v[i][k]);
+      torque[i][k] *= cundall_factor(ga, torque[i][k], omega[i][k]);
+    }
+  }
+}
+
 }    // namespace mortar
 
 #endif

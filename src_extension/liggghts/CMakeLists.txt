@@ -32,6 +32,9 @@ add_library(mortar_liggghts STATIC
   fix_mortar_liggghts.cpp
   fix_mortar_bonds_liggghts.cpp
   fix_mortar_history_liggghts.cpp
+  particle_damping_liggghts.cpp
+  fix_viscous_sphere_liggghts.cpp
+  fix_damping_cundall_liggghts.cpp
   mortar_liggghts_register.cpp)
 target_include_directories(mortar_liggghts PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(mortar_liggghts SYSTEM PUBLIC ${LIGGGHTS_INCLUDE_DIR})

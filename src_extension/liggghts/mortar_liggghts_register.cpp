@@ -8,8 +8,10 @@
 
 #include "mortar_liggghts_register.h"
 
+#include "fix_damping_cundall_liggghts.h"
 #include "fix_mortar_bonds_liggghts.h"
 #include "fix_mortar_history_liggghts.h"
+#include "fix_viscous_sphere_liggghts.h"
 #include "fix_mortar_liggghts.h"
 #include "lammps.h"
 #include "modify.h"
@@ -49,6 +51,10 @@ void register_styles(LAMMPS_NS::LAMMPS *lmp)
   (*map)["mortar"] = &create<FixMortar>;
   (*map)["MORTAR_BONDS"] = &create<FixMortarBonds>;
   (*map)["MORTAR_HISTORY"] = &create<FixMortarHistory>;
+  // the particle damping of the seed's eqs (1)-(2), where LIGGGHTS lacks it
+  if (map->find("viscous/sphere") == map->end()) (*map)["viscous/sphere"] = &create<FixViscousSphere>;
+  if (map->find("damping/cundall") == map->end())
+    (*map)["damping/cundall"] = &create<FixDampingCundall>;
 }
 
 }    // namespace mortar_liggghts
