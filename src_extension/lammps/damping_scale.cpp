@@ -9,6 +9,7 @@
 #include "variable.h"
 
 using namespace LAMMPS_NS;
+using namespace FixConst;
 using Style = mortar::DampingScaleSpec::Style;
 
 void DampingScale::parse(int narg, char **arg, int first)
@@ -47,4 +48,9 @@ double DampingScale::of(int i) const
     case Style::variable: return per_atom[i];
     default: return 1.0;
   }
+}
+
+int MortarParticleDamping::setmask()
+{
+  return POST_FORCE | MIN_POST_FORCE;
 }

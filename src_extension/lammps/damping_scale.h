@@ -6,6 +6,7 @@
 #ifndef MORTAR_DAMPING_SCALE_H
 #define MORTAR_DAMPING_SCALE_H
 
+#include "fix.h"
 #include "mortar_damping_scale.h"
 #include "pointers.h"
 
@@ -30,6 +31,25 @@ class DampingScale : protected Pointers {
   mortar::DampingScaleSpec spec;
   int ivariable = -1;
   std::vector<double> per_atom;
+};
+
+// What fix viscous/sphere and fix damping/cundall share (not a style): the
+// scale, and the damping at setup and during minimisation as in a step.
+class MortarParticleDamping : public Fix {
+ public:
+  MortarParticleDamping(class LAMMPS *lmp, int narg, char **arg, const char *style) :
+      Fix(lmp, narg, arg), scale(lmp, std::string(arg[0]) + " " + style)
+  {
+    dynamic_group_allow = 1;
+  }
+  int setmask() override;
+  void init() override { scale.init(); }
+  void setup(int vflag) override { post_force(vflag); }
+  void min_setup(int vflag) override { post_force(vflag); }
+  void min_post_force(int vflag) override { post_force(vflag); }
+
+ protected:
+  DampingScale scale;
 };
 
 }    // namespace LAMMPS_NS

@@ -16,10 +16,8 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 
 MortarFixDampingCundall::MortarFixDampingCundall(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), gamma_l(0.0), gamma_a(0.0),
-    scale(lmp, std::string(arg[0]) + " damping/cundall")
+    MortarParticleDamping(lmp, narg, arg, "damping/cundall"), gamma_l(0.0), gamma_a(0.0)
 {
-  dynamic_group_allow = 1;
   if (narg < 5)
     error->all(FLERR, "fix {} damping/cundall: expected 'fix ID group damping/cundall gamma_l "
                       "gamma_a [scale type ratio | scale v_name]'", id);
@@ -37,17 +35,12 @@ MortarFixDampingCundall::MortarFixDampingCundall(LAMMPS *lmp, int narg, char **a
   scale.parse(narg, arg, 5);
 }
 
-int MortarFixDampingCundall::setmask()
-{
-  return POST_FORCE | MIN_POST_FORCE;
-}
-
 /* The damping scales the force present when it runs: a force added later
    in the step is not damped. */
 
 void MortarFixDampingCundall::init()
 {
-  scale.init();
+  MortarParticleDamping::init();
   bool after = false;
   for (int i = 0; i < modify->nfix; i++) {
     Fix *other = modify->fix[i];
@@ -56,16 +49,6 @@ void MortarFixDampingCundall::init()
                             "forces are not damped", id, other->id);
     if (other == this) after = true;
   }
-}
-
-void MortarFixDampingCundall::setup(int vflag)
-{
-  post_force(vflag);
-}
-
-void MortarFixDampingCundall::min_setup(int vflag)
-{
-  post_force(vflag);
 }
 
 void MortarFixDampingCundall::post_force(int)
@@ -77,7 +60,3 @@ void MortarFixDampingCundall::post_force(int)
       [&](int i) { return (mask[i] & groupbit) != 0; }, [&](int i) { return scale.of(i); });
 }
 
-void MortarFixDampingCundall::min_post_force(int vflag)
-{
-  post_force(vflag);
-}

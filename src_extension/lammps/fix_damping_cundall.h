@@ -15,24 +15,18 @@ FixStyle(damping/cundall,MortarFixDampingCundall);
 #define LMP_MORTAR_FIX_DAMPING_CUNDALL_H
 
 #include "damping_scale.h"
-#include "fix.h"
 
 namespace LAMMPS_NS {
 
 // Not FixDampingCundall: LAMMPS 4Feb2025's liblammps exports that name.
-class MortarFixDampingCundall : public Fix {
+class MortarFixDampingCundall : public MortarParticleDamping {
  public:
   MortarFixDampingCundall(class LAMMPS *, int, char **);
-  int setmask() override;
   void init() override;
-  void setup(int) override;
-  void min_setup(int) override;
   void post_force(int) override;
-  void min_post_force(int) override;
 
  private:
   double gamma_l, gamma_a;    // dimensionless, in [0, 1]
-  DampingScale scale;
 };
 
 }    // namespace LAMMPS_NS

@@ -13,9 +13,8 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 
 MortarFixViscousSphere::MortarFixViscousSphere(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), gamma(0.0), scale(lmp, std::string(arg[0]) + " viscous/sphere")
+    MortarParticleDamping(lmp, narg, arg, "viscous/sphere"), gamma(0.0)
 {
-  dynamic_group_allow = 1;
   if (narg < 4) error->all(FLERR, "fix {} viscous/sphere: expected 'fix ID group viscous/sphere "
                                   "gamma [scale type ratio | scale v_name]'", id);
   if (!atom->omega_flag || !atom->torque_flag)
@@ -28,26 +27,6 @@ MortarFixViscousSphere::MortarFixViscousSphere(LAMMPS *lmp, int narg, char **arg
   scale.parse(narg, arg, 4);
 }
 
-int MortarFixViscousSphere::setmask()
-{
-  return POST_FORCE | MIN_POST_FORCE;
-}
-
-void MortarFixViscousSphere::init()
-{
-  scale.init();
-}
-
-void MortarFixViscousSphere::setup(int vflag)
-{
-  post_force(vflag);
-}
-
-void MortarFixViscousSphere::min_setup(int vflag)
-{
-  post_force(vflag);
-}
-
 void MortarFixViscousSphere::post_force(int)
 {
   const int *mask = atom->mask;
@@ -57,7 +36,3 @@ void MortarFixViscousSphere::post_force(int)
       [&](int i) { return (mask[i] & groupbit) != 0; }, [&](int i) { return scale.of(i); });
 }
 
-void MortarFixViscousSphere::min_post_force(int vflag)
-{
-  post_force(vflag);
-}

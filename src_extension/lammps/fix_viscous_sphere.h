@@ -14,24 +14,17 @@ FixStyle(viscous/sphere,MortarFixViscousSphere);
 #define LMP_MORTAR_FIX_VISCOUS_SPHERE_H
 
 #include "damping_scale.h"
-#include "fix.h"
 
 namespace LAMMPS_NS {
 
 // Not FixViscousSphere: liblammps builds with EXTRA-FIX export that name.
-class MortarFixViscousSphere : public Fix {
+class MortarFixViscousSphere : public MortarParticleDamping {
  public:
   MortarFixViscousSphere(class LAMMPS *, int, char **);
-  int setmask() override;
-  void init() override;
-  void setup(int) override;
-  void min_setup(int) override;
   void post_force(int) override;
-  void min_post_force(int) override;
 
  private:
   double gamma;    // torque / angular velocity
-  DampingScale scale;
 };
 
 }    // namespace LAMMPS_NS

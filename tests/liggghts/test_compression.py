@@ -167,7 +167,8 @@ def test_random_packing_as_in_lammps(tmp_path):
     assert abs(dt[1] - dt[0]) < 1e-12 * dt[0]
     a, b = prebreak(lmp["ss"], lig["ss"])
     assert len(a) > 100
-    assert (np.abs(a[:, 1] - b[:, 1]) / np.abs(a[:, 1])).max() < 2e-4
+    elastic = (np.abs(a[:, 1] - b[:, 1]) / np.abs(a[:, 1])).max()
+    assert elastic < 2e-4
     E_lmp, E_lig = stiffness(lmp["ss"]), stiffness(lig["ss"])
     assert abs(E_lig - E_lmp) < 2e-5 * E_lmp, (E_lig, E_lmp)
     first_a = [(x["id1"], x["id2"], x["mode"]) for x in lmp["breaks"][:3]]
@@ -176,3 +177,7 @@ def test_random_packing_as_in_lammps(tmp_path):
     assert all(abs(x["step"] - y["step"]) <= 1 for x, y in zip(lmp["breaks"][:3], lig["breaks"][:3]))
     a, b = align(lmp["ss"], lig["ss"])
     assert abs(b[:, 1].max() - a[:, 1].max()) < 0.01 * a[:, 1].max()
+    # the figures docs/liggghts.md quotes (pytest -s)
+    print(f"random packing: elastic stage {elastic:.2g}, stiffness "
+          f"{abs(E_lig - E_lmp) / E_lmp:.2g}, peak LAMMPS {a[:, 1].max():.6g} MPa, "
+          f"LIGGGHTS {b[:, 1].max():.6g} MPa")

@@ -140,17 +140,19 @@ def pile(seed=3, rows=5, cols=2):
     return atoms
 
 
+def pile_setup():
+    """Contacts, step, length, discs and skin of the collapsing-pile scene."""
+    kn = 1e5
+    dt = math.pi / math.sqrt(kn / (M / 2)) / 40
+    return contact(kn, 0.3, 0.4), dt, 1900, pile(), 0.2 * R
+
+
 def test_pile_collapse(tmp_path):
     """A square-stacked column of 10 discs (unstable) collapses under gravity
     onto a floor: many contacts open and close. Each engine follows its own
     law to round-off for the whole collapse (the LIGGGHTS model includes its
     neighbour-list rebuilds); the two piles end up alike."""
-    kn = 1e5
-    c = contact(kn, 0.3, 0.4)
-    dt = math.pi / math.sqrt(kn / (M / 2)) / 40
-    nsteps = 1900
-    atoms = pile()
-    skin = 0.2 * R
+    c, dt, nsteps, atoms, skin = pile_setup()
     scene = lg.Scene(atoms, ((-0.1, -0.01), (0.1, 0.2)), dt, contact=c, gravity=9.81,
                      floor=0.0, skin=skin)
     out = run_both(tmp_path, scene, nsteps, 20)
@@ -197,12 +199,7 @@ def test_fix_mortar_drops_the_history_of_separated_pairs(tmp_path):
     and touch again do not resume a stale spring. The run then follows the
     LIGGGHTS law with that rule to round-off, and not the plain LIGGGHTS law
     (the scene exercises the rule)."""
-    kn = 1e5
-    c = contact(kn, 0.3, 0.4)
-    dt = math.pi / math.sqrt(kn / (M / 2)) / 40
-    nsteps = 1900
-    atoms = pile()
-    skin = 0.2 * R
+    c, dt, nsteps, atoms, skin = pile_setup()
     scene = lg.Scene(atoms, ((-0.1, -0.01), (0.1, 0.2)), dt, contact=c, gravity=9.81,
                      floor=0.0, skin=skin, coeffs={1: "kn 1 ks 1"}, bonds=[])
     lg.run("liggghts", lg.liggghts_deck(scene, f"run {nsteps}", dump_every=20),
