@@ -14,6 +14,8 @@
 #ifndef MORTAR_INELASTIC_H
 #define MORTAR_INELASTIC_H
 
+#include "mortar_law.h"
+
 #include <cmath>
 
 namespace mortar {
@@ -217,6 +219,162 @@ inline double bond_slip_shear(const BondSlip &p, double us, BondSlipState &s)
   const double direction = trial > 0.0 ? 1.0 : -1.0;
   s.sp = us + direction * capacity / p.ks;    // -ks (us - sp) = direction x capacity
   return direction * capacity;
+}
+
+// ---------------------------------------------------------------------------
+// Dissipation of the laws (energy taken out of a bond irreversibly, for
+// the energy balance work = stored + dissipated; dashpots not included).
+
+// Normal softening with the largest opening dmax: the area under the
+// envelope up to dmax less the energy the secant still stores there
+// (damage dissipates only while dmax grows, so this is path-independent).
+inline double softening_normal_dissipation(const NormalSoftening &p, double dmax)
+{
+  const double d0 = p.ft / p.kn, du = 2.0 * p.g / p.ft;
+  if (dmax <= d0) return 0.0;
+  if (dmax >= du) return p.g;
+  const double f = softening_envelope(p, dmax);
+  return 0.5 * p.ft * d0 + 0.5 * (p.ft + f) * (dmax - d0) - 0.5 * f * dmax;
+}
+
+// ---------------------------------------------------------------------------
+// The laws of one bond type, as bond_coeff's keywords choose them, and one
+// step of a bond under them (the engines' path for the types that use any).
+
+enum class NormalLaw : int { brittle = 0, softening = 1, steel = 2 };
+enum class ShearLaw : int { brittle = 0, softening = 1, bond_slip = 2 };
+
+struct Laws {
+  NormalLaw normal = NormalLaw::brittle;
+  ShearLaw shear = ShearLaw::brittle;
+  double gn = 0.0;                     // normal work of separation (softening)
+  double fy = 0.0, harden = 0.0;       // steel: yield force, tangent slope / kn
+  double rupture = HUGE_VAL;           // steel: rupture strain
+  double gs = 0.0;                     // shear work of separation (softening)
+  BondSlip slip;                       // bond-slip envelope (its ks is the bond's)
+  bool inelastic() const { return normal != NormalLaw::brittle || shear != ShearLaw::brittle; }
+};
+
+// The four history values of a bond beyond r0 and us, by law:
+//   normal softening: NORMAL_A = largest opening dmax
+//   steel:            NORMAL_A = plastic elongation dp, NORMAL_B = back force
+//   shear softening:  SHEAR_A = plastic slip sp, SHEAR_B = accumulated |slip| kappa
+//   bond-slip:        SHEAR_A = plastic slip sp, SHEAR_B = largest |slip| smax
+// All zero for a brittle bond and for a bond that has not left its
+// elastic range (f_m[8] counts the bonds with any non-zero).
+enum InelasticValue { NORMAL_A = 0, NORMAL_B = 1, SHEAR_A = 2, SHEAR_B = 3, kInelasticValues = 4 };
+
+inline bool inelastic_state_set(const double *h)
+{
+  return h[NORMAL_A] != 0.0 || h[NORMAL_B] != 0.0 || h[SHEAR_A] != 0.0 || h[SHEAR_B] != 0.0;
+}
+
+// Elastic (and hardening) normal force, stored energy and dissipation of
+// one step; `broken` when the law says the bond is gone.
+struct LawPart {
+  double force = 0.0, energy = 0.0, dissipated = 0.0;
+  bool broken = false;
+};
+
+inline LawPart normal_part(const Laws &laws, const Springs &k, const Strength &s, double d,
+                           double r0, double *h)
+{
+  LawPart out;
+  if (laws.normal == NormalLaw::softening) {
+    const NormalSoftening p{k.kn, s.tension, laws.gn};
+    const double before = softening_normal_dissipation(p, h[NORMAL_A]);
+    const SofteningResult r = softening_normal(p, d, h[NORMAL_A]);
+    out.force = r.fn;
+    out.energy = 0.5 * r.fn * d;    // secant (or kn in compression): F d / 2
+    out.dissipated = softening_normal_dissipation(p, h[NORMAL_A]) - before;
+    out.broken = r.broken;
+  } else if (laws.normal == NormalLaw::steel) {
+    const Steel p{k.kn, laws.fy, laws.harden, laws.rupture};
+    SteelState st{h[NORMAL_A], h[NORMAL_B]};
+    const double dp_before = st.dp;
+    const SteelResult r = steel_normal(p, d, r0, st);
+    h[NORMAL_A] = st.dp;
+    h[NORMAL_B] = st.alpha;
+    const double elastic = d - st.dp;
+    const double hardening = p.harden > 0.0 ? p.kn * p.harden / (1.0 - p.harden) : 0.0;
+    out.force = r.fn;
+    // the back force's energy alpha^2 / (2 H) is stored (kinematic
+    // hardening gives it back on reversal); Fy |d dp| is dissipated
+    out.energy = 0.5 * k.kn * elastic * elastic +
+                 (hardening > 0.0 ? 0.5 * st.alpha * st.alpha / hardening : 0.0);
+    out.dissipated = p.fy * std::fabs(st.dp - dp_before);
+    out.broken = r.ruptured;
+  } else {
+    out.force = k.kn * d;
+    out.energy = 0.5 * k.kn * d * d;
+    out.broken = out.force > s.tension;
+  }
+  return out;
+}
+
+inline LawPart shear_part(const Laws &laws, const Springs &k, const Strength &s, double us,
+                          double fn, double *h)
+{
+  LawPart out;
+  if (laws.shear == ShearLaw::softening) {
+    const ShearSoftening p{k.ks, s.cohesion, s.friction, laws.gs};
+    ShearState st{h[SHEAR_A], h[SHEAR_B]};
+    const ShearState before = st;
+    const ShearResult r = softening_shear(p, us, fn, st);
+    h[SHEAR_A] = st.sp;
+    h[SHEAR_B] = st.kappa;
+    const double compression = fn < 0.0 ? -fn : 0.0;
+    out.force = r.fs;
+    out.energy = 0.5 * k.ks * (us - st.sp) * (us - st.sp);
+    // friction on the whole plastic slip, the cohesion (linear in kappa)
+    // on the part that softened it: exact for the step's return mapping
+    out.dissipated = s.friction * compression * std::fabs(st.sp - before.sp) +
+                     0.5 * (softened_cohesion(p, before.kappa) + softened_cohesion(p, st.kappa)) *
+                         (st.kappa - before.kappa);
+    out.broken = r.broken;
+  } else if (laws.shear == ShearLaw::bond_slip) {
+    BondSlip p = laws.slip;
+    p.ks = k.ks;
+    BondSlipState st{h[SHEAR_A], h[SHEAR_B]};
+    const double sp_before = st.sp;
+    out.force = bond_slip_shear(p, us, st);
+    h[SHEAR_A] = st.sp;
+    h[SHEAR_B] = st.smax;
+    out.energy = 0.5 * k.ks * (us - st.sp) * (us - st.sp);
+    // the force at the end of the step on the step's plastic slip: first
+    // order in the slip increment (exact on the plateau and the residual)
+    out.dissipated = std::fabs(out.force) * std::fabs(st.sp - sp_before);
+  } else {
+    out.force = -k.ks * us;
+    out.energy = 0.5 * k.ks * us * us;
+    const double compression = fn < 0.0 ? -fn : 0.0;
+    out.broken = std::fabs(out.force) > s.cohesion + s.friction * compression;
+  }
+  return out;
+}
+
+// One step of a bond whose type uses any inelastic law (the brittle parts
+// as in evaluate_at, and bit for bit the same when both parts are
+// brittle). `h` holds the kInelasticValues history values and advances;
+// `dissipated` receives this step's dissipation, including the energy the
+// bond still stored if it fails now (it is removed with the bond).
+template <bool DAMPED = true>
+inline Result evaluate_inelastic(const Kinematics &q, double fraction, State &state, double *h,
+                                 const Springs &k, const Strength &s, const Laws &laws,
+                                 double dt, double &dissipated)
+{
+  Result out;
+  const Frame g = advance(q, fraction, state, dt);
+  const LawPart normal = normal_part(laws, k, s, g.stretch, state.r0, h);
+  const LawPart shear = shear_part(laws, k, s, state.us, normal.force, h);
+  out.fn_elastic = normal.force;
+  out.fs_elastic = shear.force;
+  out.energy = normal.energy + shear.energy;
+  out.failure = normal.broken ? Failure::tension : shear.broken ? Failure::shear : Failure::none;
+  apply_forces<DAMPED>(g, k, out);
+  dissipated = normal.dissipated + shear.dissipated +
+               (out.failure != Failure::none ? out.energy : 0.0);
+  return out;
 }
 
 }    // namespace mortar

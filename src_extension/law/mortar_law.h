@@ -121,22 +121,31 @@ inline double bond_omega_squared(const Springs &k, double mi, double mj, double 
 // measured from disc i: the radii split the distance.
 inline double contact_fraction(double ri, double rj) { return ri / (ri + rj); }
 
-// One step of the law, with the contact fraction given (engines cache it
-// per bond). `state.us` is advanced by the relative tangential velocity at
-// the contact point times dt, with the bond direction and lever arms of the
-// middle of the step (velocities at the half step in velocity Verlet give
-// the exact translational increment). On failure the bond carries no force this
-// step; the forces at failure are reported in fn, fs and the elastic parts.
-template <bool DAMPED = true>
-inline Result evaluate_at(const Kinematics &q, double fraction, State &state, const Springs &k,
-                          const Strength &s, double dt) {
-  Result out;
+// The bond's frame at this step: unit normal n and tangent t, lever arms,
+// normal stretch r - r0 and relative velocities (for the dashpots).
+struct Frame {
+  double nx, ny, tx, ty;    // n and t = z x n
+  double li, lj;            // contact point from disc i and from disc j
+  double stretch;           // r - r0
+  double vn, vt;            // relative normal and tangential velocity
+};
+
+// Advance the bond's tangential displacement by one step and return its
+// frame (the part of the step every law shares). `state.us` is advanced by
+// the relative tangential velocity at the contact point times dt, with the
+// bond direction and lever arms of the middle of the step (velocities at
+// the half step in velocity Verlet give the exact translational increment).
+inline Frame advance(const Kinematics &q, double fraction, State &state, double dt)
+{
+  Frame g;
   const double r = std::sqrt(q.dx * q.dx + q.dy * q.dy);
   const double inv_r = 1.0 / r;
-  const double nx = q.dx * inv_r, ny = q.dy * inv_r;
-  const double tx = -ny, ty = nx;
-  const double li = r * fraction;
-  const double lj = r - li;
+  g.nx = q.dx * inv_r;
+  g.ny = q.dy * inv_r;
+  g.tx = -g.ny;
+  g.ty = g.nx;
+  g.li = r * fraction;
+  g.lj = r - g.li;
 
   // Tangential increment by the midpoint rule: direction and lever arms at
   // the middle of the step, d_mid = d - dv dt/2 (velocity Verlet's drift is
@@ -154,27 +163,44 @@ inline Result evaluate_at(const Kinematics &q, double fraction, State &state, co
   const double vt_mid = cross * inv_r * shrink - spin * r * grow;
   state.us += vt_mid * dt;
 
-  const double stretch = r - state.r0;
-  out.fn_elastic = k.kn * stretch;
-  out.fs_elastic = -k.ks * state.us;
+  g.stretch = r - state.r0;
+  g.vn = q.dvx * g.nx + q.dvy * g.ny;
+  g.vt = cross * inv_r - spin * r;    // at the current geometry
+  return g;
+}
+
+// Forces and torques of a bond from its elastic forces in `out` (set by
+// the law), with the dashpots added; a failed bond carries no force: selects
+// rather than an early return, so that the law stays branch-free.
+template <bool DAMPED>
+inline void apply_forces(const Frame &g, const Springs &k, Result &out)
+{
   out.fn = out.fn_elastic;
   out.fs = out.fs_elastic;
   if (DAMPED) {
-    const double vn = q.dvx * nx + q.dvy * ny;
-    const double vt = cross * inv_r - spin * r;    // at the current geometry
-    out.fn += k.cn * vn;
-    out.fs -= k.cs * vt;
+    out.fn += k.cn * g.vn;
+    out.fs -= k.cs * g.vt;
   }
-  out.energy = 0.5 * (k.kn * stretch * stretch + k.ks * state.us * state.us);
-
-  // A failed bond carries no force: selects rather than an early return,
-  // so that the law stays branch-free.
-  out.failure = failure_of(out.fn_elastic, out.fs_elastic, s);
   const bool holds = out.failure == Failure::none;
-  out.fx = holds ? out.fn * nx - out.fs * tx : 0.0;
-  out.fy = holds ? out.fn * ny - out.fs * ty : 0.0;
-  out.ti = holds ? -li * out.fs : 0.0;
-  out.tj = holds ? -lj * out.fs : 0.0;
+  out.fx = holds ? out.fn * g.nx - out.fs * g.tx : 0.0;
+  out.fy = holds ? out.fn * g.ny - out.fs * g.ty : 0.0;
+  out.ti = holds ? -g.li * out.fs : 0.0;
+  out.tj = holds ? -g.lj * out.fs : 0.0;
+}
+
+// One step of the seed's brittle law, with the contact fraction given
+// (engines cache it per bond). On failure the bond carries no force this
+// step; the forces at failure are reported in fn, fs and the elastic parts.
+template <bool DAMPED = true>
+inline Result evaluate_at(const Kinematics &q, double fraction, State &state, const Springs &k,
+                          const Strength &s, double dt) {
+  Result out;
+  const Frame g = advance(q, fraction, state, dt);
+  out.fn_elastic = k.kn * g.stretch;
+  out.fs_elastic = -k.ks * state.us;
+  out.energy = 0.5 * (k.kn * g.stretch * g.stretch + k.ks * state.us * state.us);
+  out.failure = failure_of(out.fn_elastic, out.fs_elastic, s);
+  apply_forces<DAMPED>(g, k, out);
   return out;
 }
 

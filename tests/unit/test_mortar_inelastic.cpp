@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <initializer_list>
+#include <vector>
 
 using namespace mortar;
 
@@ -156,4 +158,164 @@ TEST(BondSlip, ElasticUnloadingAndDamageKeptOnReversal)
   EXPECT_NEAR(bond_slip_shear(p, 3.5, s), -at, 1e-9);
   EXPECT_NEAR(bond_slip_shear(p, 3.45, s), -at + 100.0 * 0.05, 1e-9);    // unloading again
   EXPECT_NEAR(bond_slip_shear(p, 1.5, s), at, 1e-9);    // and the capacity the first way too
+}
+
+// ---- one bond under its laws (evaluate_inelastic) ---------------------------
+
+namespace {
+
+// Work done on the spring along a path of deformations (trapezoid rule),
+// compared with what the law stores plus what it says it dissipated. The
+// tangential force is the force on j along t, fs = -ks us: the work done
+// on the spring is -fs dus (sign = -1), the normal one +fn dd.
+struct Balance {
+  double work = 0.0, dissipated = 0.0, energy = 0.0;
+};
+
+template <typename Step>
+Balance balance_along(const std::vector<double> &path, Step step, double sign = 1.0)
+{
+  Balance b;
+  double previous_force = 0.0, previous = path.front();
+  for (double x : path) {
+    const LawPart part = step(x);
+    b.work += sign * 0.5 * (part.force + previous_force) * (x - previous);
+    b.dissipated += part.dissipated;
+    b.energy = part.energy;
+    previous_force = part.force;
+    previous = x;
+  }
+  return b;
+}
+
+// A path 0 -> a -> b -> c in n steps per leg.
+std::vector<double> legs(std::initializer_list<double> ends, int n)
+{
+  std::vector<double> path{0.0};
+  for (double end : ends) {
+    const double start = path.back();
+    for (int k = 1; k <= n; k++) path.push_back(start + (end - start) * k / n);
+  }
+  return path;
+}
+
+}    // namespace
+
+TEST(Laws, BrittleStepIsBitIdenticalToTheSeedLaw)
+{
+  const Springs k{1200.0, 700.0, 3.0, 2.0};
+  const Strength s{5.0, 4.0, 0.3};
+  const Laws brittle;
+  for (int n = 0; n < 200; n++) {
+    const Kinematics q{1.0 + 0.01 * std::sin(n), 0.02 * std::cos(3.0 * n), 0.3 * std::sin(7.0 * n),
+                       -0.2 * std::cos(n), 0.5 * std::sin(2.0 * n), -0.4, 0.5, 0.5};
+    State a{0.999, 1e-3 * std::sin(5.0 * n)}, b = a;
+    double h[kInelasticValues] = {0, 0, 0, 0}, dissipated = -1.0;
+    const Result ra = evaluate_at<true>(q, 0.5, a, k, s, 1e-3);
+    const Result rb = evaluate_inelastic<true>(q, 0.5, b, h, k, s, brittle, 1e-3, dissipated);
+    EXPECT_EQ(ra.fx, rb.fx);
+    EXPECT_EQ(ra.fy, rb.fy);
+    EXPECT_EQ(ra.ti, rb.ti);
+    EXPECT_EQ(ra.tj, rb.tj);
+    EXPECT_EQ(ra.energy, rb.energy);
+    EXPECT_EQ(static_cast<int>(ra.failure), static_cast<int>(rb.failure));
+    EXPECT_EQ(a.us, b.us);
+    EXPECT_FALSE(inelastic_state_set(h));
+    EXPECT_EQ(dissipated, ra.failure == Failure::none ? 0.0 : ra.energy);
+  }
+}
+
+TEST(Laws, NormalSofteningBalanceAndSeparation)
+{
+  Laws laws;
+  laws.normal = NormalLaw::softening;
+  laws.gn = 0.01;
+  const Springs k{1000.0, 500.0, 0.0, 0.0};
+  const Strength s{2.0, kInfinity, 0.0};
+  double h[kInelasticValues] = {0, 0, 0, 0};
+  // load into softening, unload into compression, reload to separation
+  const Balance b = balance_along(legs({0.006, -0.001, 0.0101}, 4000), [&](double d) {
+    return normal_part(laws, k, s, d, 1.0, h);
+  });
+  EXPECT_NEAR(b.dissipated, laws.gn, 1e-12);    // all of G once separated
+  EXPECT_NEAR(b.work, b.energy + b.dissipated, 1e-6 * laws.gn);
+  EXPECT_TRUE(normal_part(laws, k, s, 0.0101, 1.0, h).broken);
+}
+
+TEST(Laws, SteelBalanceOverACycle)
+{
+  Laws laws;
+  laws.normal = NormalLaw::steel;
+  laws.fy = 1.0;
+  laws.harden = 0.1;
+  laws.rupture = 0.05;
+  const Springs k{1000.0, 500.0, 0.0, 0.0};
+  const Strength s;
+  double h[kInelasticValues] = {0, 0, 0, 0};
+  const Balance b = balance_along(legs({0.011, -0.004, 0.02}, 4000), [&](double d) {
+    return normal_part(laws, k, s, d, 1.0, h);
+  });
+  EXPECT_GT(b.dissipated, 0.0);
+  EXPECT_NEAR(b.work, b.energy + b.dissipated, 1e-6 * b.work);
+  // the plastic elongation at the end: on the hardening line f = Fy + H dp
+  const double f = normal_part(laws, k, s, 0.02, 1.0, h).force;
+  EXPECT_NEAR(f, 1000.0 * (0.02 - h[NORMAL_A]), 1e-12);
+  EXPECT_NEAR(f - h[NORMAL_B], 1.0, 1e-9);    // on the yield surface
+}
+
+TEST(Laws, ShearSofteningBalanceUnderCompression)
+{
+  Laws laws;
+  laws.shear = ShearLaw::softening;
+  laws.gs = 0.005;
+  const Springs k{1000.0, 500.0, 0.0, 0.0};
+  const Strength s{kInfinity, 1.0, 0.5};
+  double h[kInelasticValues] = {0, 0, 0, 0};
+  const double fn = -0.6;    // compression: capacity c_now + 0.3
+  const Balance b = balance_along(legs({-0.006, -0.002, -0.012}, 4000), [&](double u) {
+    return shear_part(laws, k, s, u, fn, h);
+  }, -1.0);
+  EXPECT_NEAR(b.work, b.energy + b.dissipated, 1e-6 * b.work);
+  EXPECT_GT(b.dissipated, laws.gs);    // friction adds to the cohesion's G
+}
+
+TEST(Laws, BondSlipBalanceConvergesAtFirstOrder)
+{
+  Laws laws;
+  laws.shear = ShearLaw::bond_slip;
+  laws.slip = BondSlip{0.0, 10.0, 1.0, 2.0, 5.0, 4.0, 0.4};
+  const Springs k{1000.0, 100.0, 0.0, 0.0};
+  const Strength s;
+  double error[2];
+  for (int pass = 0; pass < 2; pass++) {
+    double h[kInelasticValues] = {0, 0, 0, 0};
+    const Balance b = balance_along(legs({-3.5, -3.0, -6.0}, 2000 * (1 + pass)), [&](double u) {
+      return shear_part(laws, k, s, u, 0.0, h);
+    }, -1.0);
+    error[pass] = std::fabs(b.work - b.energy - b.dissipated) / b.work;
+  }
+  EXPECT_LT(error[0], 2e-3);
+  EXPECT_NEAR(error[1] / error[0], 0.5, 0.1);    // halves with the step
+}
+
+TEST(Laws, SteelRupturesAtItsStrainAndCountsAsTension)
+{
+  Laws laws;
+  laws.normal = NormalLaw::steel;
+  laws.fy = 1.0;
+  laws.rupture = 0.05;
+  const Springs k{1000.0, 500.0, 0.0, 0.0};
+  const Strength s;
+  double h[kInelasticValues] = {0, 0, 0, 0};
+  const Kinematics q{2.0 * 1.0499, 0.0, 0, 0, 0, 0, 0.5, 0.5};
+  State st{2.0, 0.0};
+  double dissipated = 0.0;
+  Result r = evaluate_inelastic<false>(q, 0.5, st, h, k, s, laws, 0.0, dissipated);
+  EXPECT_EQ(static_cast<int>(r.failure), static_cast<int>(Failure::none));
+  EXPECT_NEAR(r.fn_elastic, 1.0, 1e-12);
+  const Kinematics q2{2.0 * 1.05, 0.0, 0, 0, 0, 0, 0.5, 0.5};
+  r = evaluate_inelastic<false>(q2, 0.5, st, h, k, s, laws, 0.0, dissipated);
+  EXPECT_EQ(static_cast<int>(r.failure), static_cast<int>(Failure::tension));
+  EXPECT_EQ(r.fx, 0.0);
+  EXPECT_NEAR(dissipated, r.energy + 1.0 * (2.0 * 0.05 - 2.0 * 0.0499), 1e-12);
 }
