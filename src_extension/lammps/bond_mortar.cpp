@@ -31,7 +31,8 @@ using mortar::LawInput;
 static constexpr int chunk_size = mortar::kChunkSize;
 
 BondMortar::BondMortar(LAMMPS *lmp) :
-    Bond(lmp), per_bond_springs(false), any_damping(false), constants_valid(false),
+    Bond(lmp), per_bond_springs(false), any_damping(false), any_inelastic(false),
+    constants_valid(false),
     constants_generation(-1), fix(nullptr), history(nullptr)
 {
   writedata = 1;
@@ -59,11 +60,14 @@ void BondMortar::refresh_type_arrays()
   kn_type.assign(n, 0.0);
   ks_type.assign(n, 0.0);
   strength_type.assign(n, mortar::Strength());
-  per_bond_springs = any_damping = false;
+  laws_type.assign(n, mortar::Laws());
+  per_bond_springs = any_damping = any_inelastic = false;
   for (int t = 1; t < n; t++) {
     kn_type[t] = coeffs[t].kn;
     ks_type[t] = coeffs[t].ks;
     strength_type[t] = coeffs[t].strength;
+    laws_type[t] = coeffs[t].laws;
+    if (coeffs[t].laws.inelastic()) any_inelastic = true;
     if (coeffs[t].speeds) per_bond_springs = true;
     if (coeffs[t].damp > 0.0) any_damping = true;
   }
@@ -156,6 +160,14 @@ void BondMortar::rebuild_constants()
     chunk_type_[chunk] = common;
     if (common <= 0) any_mixed = true;
   }
+  // Chunks with a bond of an inelastic type take the scalar path of the
+  // laws (mortar::inelastic_pass); the others keep the vectorised pass, so
+  // that brittle bonds cost what they did whatever other types do.
+  chunk_inelastic_.assign(chunk_type_.size(), 0);
+  if (any_inelastic)
+    for (int n = 0; n < nbondlist; n++)
+      if (bondlist[n][2] > 0 && laws_type[bondlist[n][2]].inelastic())
+        chunk_inelastic_[n / chunk_size] = 1;
 
   fraction_.assign(nbondlist, 0.5);
   tension_.assign(any_mixed ? nbondlist : 0, 0.0);
@@ -180,6 +192,7 @@ void BondMortar::rebuild_constants()
     }
     if (need_k) {
       const mortar::Springs k = springs_of(type, i, j, store.r0[n]);
+      if (coeffs[type].speeds && laws_type[type].inelastic()) check_laws_per_bond(n, type, k);
       kn_[n] = k.kn;
       ks_[n] = k.ks;
       if (any_damping) {
@@ -190,6 +203,19 @@ void BondMortar::rebuild_constants()
   }
   constants_valid = true;
   constants_generation = store.generation;
+}
+
+/* Springs from wave speeds differ from bond to bond, so the works of
+   separation are checked against each bond's springs (mortar::law_problem). */
+
+void BondMortar::check_laws_per_bond(int n, int type, const mortar::Springs &k)
+{
+  const std::string problem = mortar::law_problem(coeffs[type], k);
+  if (problem.empty()) return;
+  const int i = neighbor->bondlist[n][0], j = neighbor->bondlist[n][1];
+  error->one(FLERR, "bond_coeff mortar {}: bond {}-{} (r0 = {}, springs from vp {} vs {}): {}",
+             type, atom->tag[i], atom->tag[j], history->store().r0[n], coeffs[type].vp,
+             coeffs[type].vs, problem);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -278,11 +304,20 @@ template <bool DAMPED, bool PERBOND, bool EVFLAG> void BondMortar::eval()
       in.cs_bond = cs_.data() + start;
     }
     const int uniform_type = chunk_type_[chunk];
-    const int flags = uniform_type > 0
-        ? mortar::law_pass<DAMPED, PERBOND, EVFLAG, true>(in, count, uniform_type, out)
-        : mortar::law_pass<DAMPED, PERBOND, EVFLAG, false>(in, count, 0, out);
+    const bool inelastic = chunk_inelastic_[chunk] != 0;
+    int flags;
+    if (inelastic) {
+      in.inelastic = store.inelastic.data() + start * mortar::kInelasticValues;
+      in.laws_type = laws_type.data();
+      flags = mortar::inelastic_pass<DAMPED>(in, count, out);
+      history->dissipated += out.dissipated;
+    } else if (uniform_type > 0) {
+      flags = mortar::law_pass<DAMPED, PERBOND, EVFLAG, true>(in, count, uniform_type, out);
+    } else {
+      flags = mortar::law_pass<DAMPED, PERBOND, EVFLAG, false>(in, count, 0, out);
+    }
     if (flags & LawChunk::nonfinite) report_nonfinite_in(start, count, out.fx, out.fy);
-    if (flags & LawChunk::broken) break_bonds(start, count, out.failure, out.fn_el, out.fs_el);
+    if (flags & LawChunk::broken) break_bonds(start, count, out, inelastic);
 
     mortar::add_forces(rows, count, out, f, torque);
     if (EVFLAG)
@@ -313,19 +348,24 @@ void BondMortar::report_nonfinite(int i, int j, double r0, double us)
 /* Bonds of one chunk that failed this step: off in the bond list and in
    the owner's bond slots, and logged by fix mortar. */
 
-void BondMortar::break_bonds(int start, int count, const int *failure, const double *fn_el,
-                             const double *fs_el)
+void BondMortar::break_bonds(int start, int count, const LawChunk &out, bool inelastic_chunk)
 {
   int *rows = neighbor->bondlist[0] + 3 * start;
   const std::vector<int> &slot = history->store().slot;
   for (int c = 0; c < count; c++) {
-    if (!failure[c]) continue;
+    if (!out.failure[c]) continue;
     const int i = rows[3 * c], j = rows[3 * c + 1], type = rows[3 * c + 2];
     const int m = slot[start + c];
+    if (!inelastic_chunk) {    // inelastic_pass counted its breaks' energy already
+      const int n = start + c;
+      const double kn = kn_.empty() ? kn_type[type] : kn_[n];
+      const double ks = ks_.empty() ? ks_type[type] : ks_[n];
+      history->dissipated += mortar::brittle_release(out.fn_el[c], out.fs_el[c], kn, ks);
+    }
     rows[3 * c + 2] = 0;
     atom->bond_type[i][m] = 0;
     history->drop(start + c);
-    fix->record_break(i, j, type, failure[c], fn_el[c], fs_el[c]);
+    fix->record_break(i, j, type, out.failure[c], out.fn_el[c], out.fs_el[c]);
   }
 }
 
@@ -417,9 +457,13 @@ void BondMortar::read_restart(FILE *fp)
   std::vector<double> buf(mortar::kCoeffDoubles * n);
   if (comm->me == 0) utils::sfread(FLERR, buf.data(), sizeof(double), buf.size(), fp, nullptr, error);
   MPI_Bcast(buf.data(), static_cast<int>(buf.size()), MPI_DOUBLE, 0, world);
-  for (int i = 1; i <= n; i++) {
-    coeffs[i] = mortar::unpack_coeff(&buf[mortar::kCoeffDoubles * (i - 1)]);
-    setflag[i] = coeffs[i].set ? 1 : 0;
+  try {
+    for (int i = 1; i <= n; i++) {
+      coeffs[i] = mortar::unpack_coeff(&buf[mortar::kCoeffDoubles * (i - 1)]);
+      setflag[i] = coeffs[i].set ? 1 : 0;
+    }
+  } catch (mortar::InputError &e) {
+    error->all(FLERR, "read_restart: bond_style mortar: {}", e.what());
   }
   refresh_type_arrays();
 }
@@ -443,8 +487,10 @@ mortar::Result BondMortar::state_of(int i, int m, int j)
   state.r0 = seen ? rec[mortar::R0] : sqrt(dx * dx + dy * dy);
   state.us = seen ? rec[mortar::US] : 0.0;
   const mortar::Springs k = springs_of(type, i, j, state.r0);
+  const double none[mortar::kInelasticValues] = {0.0, 0.0, 0.0, 0.0};
   return mortar::evaluate_static(dx, dy, mortar::contact_fraction(atom->radius[i], atom->radius[j]),
-                                 state, k, mortar::Strength());
+                                 state, seen ? rec + mortar::INELASTIC : none, k,
+                                 strength_type[type], laws_type[type]);
 }
 
 /* Energy and radial force of the bond between atoms i and j, for compute

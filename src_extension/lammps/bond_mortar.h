@@ -16,6 +16,7 @@ BondStyle(mortar,BondMortar);
 
 #include "bond.h"
 #include "mortar_coeff.h"
+#include "mortar_force_loop.h"
 #include "mortar_law.h"
 
 #include <vector>
@@ -53,6 +54,7 @@ class BondMortar : public Bond {
   // per type, flat, for the force loop
   std::vector<double> kn_type, ks_type;
   std::vector<mortar::Strength> strength_type;
+  std::vector<mortar::Laws> laws_type;
   std::vector<double> r0_max;    // largest reference length seen, per type
 
   // Per-bond constants in bond-list order, rebuilt with the history store.
@@ -60,7 +62,8 @@ class BondMortar : public Bond {
   std::vector<double> kn_, ks_, cn_, cs_;                // per bond only when needed
   std::vector<double> tension_, cohesion_, friction_;    // per bond if types mix in a chunk
   std::vector<int> chunk_type_;                          // per chunk: its one bond type, or 0
-  bool per_bond_springs, any_damping;
+  std::vector<char> chunk_inelastic_;    // per chunk: a bond of a type with an inelastic law
+  bool per_bond_springs, any_damping, any_inelastic;
   bool constants_valid;
   long constants_generation;
   FixMortar *fix;
@@ -72,8 +75,8 @@ class BondMortar : public Bond {
   template <bool DAMPED, bool PERBOND, bool EVFLAG> void eval();
   void tally(int i, int j, int nlocal, double energy, double fx, double fy, double delx,
              double dely);
-  void break_bonds(int start, int count, const int *failure, const double *fn_el,
-                   const double *fs_el);
+  void break_bonds(int start, int count, const mortar::LawChunk &out, bool inelastic_chunk);
+  void check_laws_per_bond(int n, int type, const mortar::Springs &k);
   void report_nonfinite_in(int start, int count, const double *fx, const double *fy);
   void report_nonfinite(int i, int j, double r0, double us);
 };

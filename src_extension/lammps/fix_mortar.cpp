@@ -6,6 +6,7 @@
 #include "atom_vec.h"
 #include "bond_mortar.h"
 #include "fix_mortar_history.h"
+#include "mortar_history.h"
 #include "mortar_timestep.h"
 #include "neighbor.h"
 #include "comm.h"
@@ -61,7 +62,7 @@ FixMortar::FixMortar(LAMMPS *lmp, int narg, char **arg) :
   wd_section = options.data ? 1 : 0;    // the MortarHistory section in data files
 
   vector_flag = 1;
-  size_vector = 6;
+  size_vector = kVectorSize;
   global_freq = 1;
   extvector = 0;
   nevery = 1;
@@ -73,7 +74,7 @@ FixMortar::FixMortar(LAMMPS *lmp, int narg, char **arg) :
     size_local_rows = 0;
     local_freq = breaks_every;
   }
-  std::fill(vector_cache, vector_cache + 6, 0.0);
+  std::fill(vector_cache, vector_cache + kVectorSize, 0.0);
 
   breaks.keep_rows(breaks_every > 0);
   if (!options.log.empty()) {
@@ -202,19 +203,23 @@ void FixMortar::refresh_local_array()
 
 void FixMortar::refresh_vector()
 {
-  bigint mine[2] = {0, 0}, all[2] = {0, 0};
+  bigint mine[3] = {0, 0, history->inelastic_bonds()}, all[3] = {0, 0, 0};
   for (int i = 0; i < atom->nlocal; i++)
     for (int m = 0; m < atom->num_bond[i]; m++) {
       const int type = atom->bond_type[i][m];
       if (type != 0) mine[0]++;
       if (type < 0) mine[1]++;
     }
-  MPI_Allreduce(mine, all, 2, MPI_LMP_BIGINT, MPI_SUM, world);
+  MPI_Allreduce(mine, all, 3, MPI_LMP_BIGINT, MPI_SUM, world);
+  double dissipated = 0.0;
+  MPI_Allreduce(&history->dissipated, &dissipated, 1, MPI_DOUBLE, MPI_SUM, world);
   vector_cache[0] = static_cast<double>(all[0]);
   vector_cache[1] = static_cast<double>(history->broken_tension + history->broken_shear);
   vector_cache[2] = static_cast<double>(history->broken_tension);
   vector_cache[3] = static_cast<double>(history->broken_shear);
   vector_cache[5] = static_cast<double>(all[1]);
+  vector_cache[6] = dissipated;
+  vector_cache[7] = static_cast<double>(all[2]);
   vector_step = update->ntimestep;
 }
 
@@ -358,7 +363,7 @@ double FixMortar::compute_vector(int n)
     refresh_vector();
     vector_cache[4] = critical_timestep();
   }
-  return n >= 0 && n < 6 ? vector_cache[n] : 0.0;
+  return n >= 0 && n < kVectorSize ? vector_cache[n] : 0.0;
 }
 
 /* ---- data file: the MortarHistory section ------------------------------ */
@@ -366,7 +371,9 @@ double FixMortar::compute_vector(int n)
 void FixMortar::write_data_section_size(int, int &nx, int &ny)
 {
   nx = history->section_rows();
-  ny = 6;
+  ny = 2 + mortar::kSectionValues;
+  // called on every rank, the keyword line on rank 0 only
+  MPI_Allreduce(&history->dissipated, &section_dissipated, 1, MPI_DOUBLE, MPI_SUM, world);
 }
 
 void FixMortar::write_data_section_pack(int, double **buf)
@@ -377,14 +384,17 @@ void FixMortar::write_data_section_pack(int, double **buf)
 void FixMortar::write_data_section_keyword(int, FILE *fp)
 {
   fmt::print(fp, "\n{}\n\n", kSection);
-  fmt::print(fp, "counters {} {}\n", history->broken_tension, history->broken_shear);
+  fmt::print(fp, "counters {} {} {:.17g}\n", history->broken_tension, history->broken_shear,
+             section_dissipated);
 }
 
 void FixMortar::write_data_section(int, FILE *fp, int n, double **buf, int)
 {
-  for (int k = 0; k < n; k++)
-    fmt::print(fp, "{} {} {:.17g} {:.17g} {:.17g} {:.17g}\n", static_cast<tagint>(buf[k][0]),
-               static_cast<tagint>(buf[k][1]), buf[k][2], buf[k][3], buf[k][4], buf[k][5]);
+  for (int k = 0; k < n; k++) {
+    fmt::print(fp, "{} {}", static_cast<tagint>(buf[k][0]), static_cast<tagint>(buf[k][1]));
+    for (int v = 0; v < mortar::kSectionValues; v++) fmt::print(fp, " {:.17g}", buf[k][2 + v]);
+    fmt::print(fp, "\n");
+  }
 }
 
 bigint FixMortar::read_data_skip_lines(char *keyword)

@@ -70,8 +70,10 @@ class FixMortar : public Fix {
   int max_coordination;
   // The global vector as of the last collective update (readable on any
   // rank at any time, e.g. by python3-lammps on rank 0 alone).
-  double vector_cache[6];
+  static constexpr int kVectorSize = 8;
+  double vector_cache[kVectorSize];
   bigint vector_step;
+  double section_dissipated = 0.0;    // for the data-file section's counters line
 
   void check_finite();
   void process_breaks();

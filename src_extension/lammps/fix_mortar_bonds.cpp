@@ -4,6 +4,8 @@
 
 #include "atom.h"
 #include "bond_mortar.h"
+#include "fix_mortar_history.h"
+#include "mortar_history.h"
 #include "domain.h"
 #include "error.h"
 #include "force.h"
@@ -18,7 +20,7 @@
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
-static constexpr int BOND_COLUMNS = 7;
+static constexpr int BOND_COLUMNS = mortar::kBondColumns;
 
 FixMortarBonds::FixMortarBonds(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), max_rows(0), rows(nullptr)
@@ -52,14 +54,16 @@ void FixMortarBonds::end_of_step()
   fill_rows();
 }
 
-/* One row per intact bond owned by this rank: id1 id2 xmid ymid fn fs type,
-   with the spring forces (elastic parts, the ones the failure criteria use). */
+/* One row per intact bond owned by this rank: id1 id2 xmid ymid fn fs type
+   n1 n2 s1 s2, with the spring forces (elastic parts, the ones the failure
+   criteria use) and the inelastic history (mortar::kBondColumns). */
 
 void FixMortarBonds::fill_rows()
 {
   if (!force->bond || strcmp(force->bond_style, "mortar") != 0)
     error->all(FLERR, "fix {} needs bond_style mortar", id);
   BondMortar *bond = static_cast<BondMortar *>(force->bond);
+  FixMortarHistory *history = FixMortarHistory::instance(lmp);
 
   const int nlocal = atom->nlocal;
   int count = 0;
@@ -87,14 +91,11 @@ void FixMortarBonds::fill_rows()
       const mortar::Result state = bond->state_of(i, m, j);
       double mid[3] = {0.5 * (x[i][0] + x[j][0]), 0.5 * (x[i][1] + x[j][1]), x[i][2]};
       domain->remap(mid);
-      double *row = rows[n++];
-      row[0] = tag[i];
-      row[1] = tag[j];
-      row[2] = mid[0];
-      row[3] = mid[1];
-      row[4] = state.fn_elastic;
-      row[5] = state.fs_elastic;
-      row[6] = type;
+      const double *rec = history->record(i, m);
+      const double none[mortar::kInelasticValues] = {0.0, 0.0, 0.0, 0.0};
+      const bool seen = rec[mortar::PARTNER] == static_cast<double>(tag[j]);
+      mortar::fill_bond_row(rows[n++], tag[i], tag[j], mid[0], mid[1], state.fn_elastic,
+                            state.fs_elastic, type, seen ? rec + mortar::INELASTIC : none);
     }
   array_local = rows;
   size_local_rows = n;

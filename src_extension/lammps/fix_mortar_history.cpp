@@ -24,6 +24,7 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 using mortar::DX;
 using mortar::DY;
+using mortar::INELASTIC;
 using mortar::PARTNER;
 using mortar::R0;
 using mortar::US;
@@ -149,6 +150,7 @@ void FixMortarHistory::build_store()
   tagint *tag = atom->tag;
   store_.r0.assign(nbondlist, 0.0);
   store_.us.assign(nbondlist, 0.0);
+  store_.inelastic.assign(static_cast<size_t>(nbondlist) * mortar::kInelasticValues, 0.0);
   store_.slot.assign(nbondlist, -1);
   fresh_bonds = 0;
   for (int n = 0; n < nbondlist; n++) {
@@ -179,6 +181,7 @@ void FixMortarHistory::build_store()
     }
     store_.r0[n] = rec[R0];
     store_.us[n] = rec[US];
+    std::copy(rec + INELASTIC, rec + F, &store_.inelastic[n * mortar::kInelasticValues]);
     store_.slot[n] = m;
   }
   store_.valid = true;
@@ -208,6 +211,8 @@ void FixMortarHistory::write_back_impl(bool with_positions)
     const int i = bondlist[n][0], j = bondlist[n][1];
     double *rec = records_of(i) + m * F;
     rec[US] = store_.us[n];
+    const double *h = &store_.inelastic[n * mortar::kInelasticValues];
+    std::copy(h, h + mortar::kInelasticValues, rec + INELASTIC);
     if (with_positions) {
       rec[DX] = x[j][0] - x[i][0];
       rec[DY] = x[j][1] - x[i][1];
@@ -452,25 +457,53 @@ int FixMortarHistory::maxsize_restart()
   return width() + 1;
 }
 
+/* Global record: the layout tag, the break counters, whether the records'
+   DX, DY are current, and the energy dissipated (summed over the ranks). */
+
+static constexpr double kRestartFormat = -11.0;    // counters come first in older files
+
 void FixMortarHistory::write_restart(FILE *fp)
 {
+  double all_dissipated = 0.0;
+  MPI_Allreduce(&dissipated, &all_dissipated, 1, MPI_DOUBLE, MPI_SUM, world);
   if (comm->me != 0) return;
   // Between runs the records' DX, DY are those of the current positions; a
   // restart written during a run continues without a move to measure.
   const bool fresh = update->whichflag == 0 && positions_fresh;
-  const double values[3] = {static_cast<double>(broken_tension),
-                            static_cast<double>(broken_shear), fresh ? 1.0 : 0.0};
+  const double values[5] = {kRestartFormat, static_cast<double>(broken_tension),
+                            static_cast<double>(broken_shear), fresh ? 1.0 : 0.0,
+                            all_dissipated};
   const int size = sizeof(values);
   fwrite(&size, sizeof(int), 1, fp);
-  fwrite(values, sizeof(double), 3, fp);
+  fwrite(values, sizeof(double), 5, fp);
 }
 
 void FixMortarHistory::restart(char *buf)
 {
   const double *values = reinterpret_cast<double *>(buf);
-  broken_tension = static_cast<bigint>(values[0]);
-  broken_shear = static_cast<bigint>(values[1]);
-  positions_fresh = values[2] != 0.0;
+  if (values[0] != kRestartFormat)
+    error->all(FLERR, "read_restart: the mortar bond history in this restart file was written "
+                      "by an older version of the mortar styles (before the inelastic laws), "
+                      "whose records have another layout; continue from a data file written "
+                      "with 'fix ... mortar data yes', or rerun");
+  broken_tension = static_cast<bigint>(values[1]);
+  broken_shear = static_cast<bigint>(values[2]);
+  positions_fresh = values[3] != 0.0;
+  dissipated = comm->me == 0 ? values[4] : 0.0;    // the sum is what counts
+}
+
+bigint FixMortarHistory::inelastic_bonds()
+{
+  write_back();
+  bigint n = 0;
+  for (int i = 0; i < atom->nlocal; i++)
+    for (int m = 0; m < atom->num_bond[i]; m++) {
+      const double *r = records_of(i) + m * F;
+      if (atom->bond_type[i][m] != 0 && r[PARTNER] == static_cast<double>(atom->bond_atom[i][m]) &&
+          mortar::inelastic_state_set(r + INELASTIC))
+        n++;
+    }
+  return n;
 }
 
 int FixMortarHistory::pack_forward_comm(int n, int *list, double *buf, int, int *)
@@ -514,6 +547,7 @@ void FixMortarHistory::pack_section(double **rows) const
       row[3] = seen ? r[US] : 0.0;
       row[4] = seen && positions_fresh ? r[DX] : 0.0;
       row[5] = seen && positions_fresh ? r[DY] : 0.0;
+      for (int k = 0; k < mortar::kInelasticValues; k++) row[6 + k] = seen ? r[INELASTIC + k] : 0.0;
     }
 }
 
@@ -534,9 +568,11 @@ void FixMortarHistory::read_section(int nlines, char *buf)
       ValueTokenizer words(line);
       if (section_line == 1) {
         if (words.next_string() != "counters")
-          throw TokenizerException("the first line must be 'counters <tension> <shear>'", "");
+          throw TokenizerException("the first line must be 'counters <tension> <shear> [<dissipated>]'", "");
         broken_tension = words.next_bigint();
         broken_shear = words.next_bigint();
+        // the energy dissipated so far (files before the inelastic laws: none)
+        dissipated = words.has_next() && comm->me == 0 ? words.next_double() : 0.0;
         positions_fresh = true;
         continue;
       }
@@ -544,12 +580,18 @@ void FixMortarHistory::read_section(int nlines, char *buf)
       e.line = section_line;
       e.id1 = words.next_tagint();
       e.id2 = words.next_tagint();
-      for (double &v : e.values) v = words.next_double();
-      if (words.has_next()) throw TokenizerException("more than 6 values", "");
+      // files written before the inelastic laws have r0 us dx dy only
+      std::fill(e.values, e.values + mortar::kSectionValues, 0.0);
+      for (int k = 0; k < 4; k++) e.values[k] = words.next_double();
+      if (words.has_next())
+        for (int k = 4; k < mortar::kSectionValues; k++) e.values[k] = words.next_double();
+      if (words.has_next())
+        throw TokenizerException(fmt::format("more than {} values", 2 + mortar::kSectionValues),
+                                 "");
       section_entries.push_back(e);
     } catch (TokenizerException &e) {
       error->all(FLERR, "read_data: line {} of the MortarHistory section, '{}': expected "
-                        "'id1 id2 r0 us dx dy' ({})", section_line, line, e.what());
+                        "'{}' ({})", section_line, line, mortar::kSectionColumns, e.what());
     }
   }
   history_section_read = true;
@@ -589,6 +631,8 @@ void FixMortarHistory::apply_section()
       r[US] = e.values[1];
       r[DX] = sign * e.values[2];
       r[DY] = sign * e.values[3];
+      // the inelastic values are scalars of the bond, whoever owns it
+      std::copy(e.values + 4, e.values + mortar::kSectionValues, r + INELASTIC);
     }
   }
   MPI_Allreduce(used.data(), used_all.data(), n, MPI_INT, MPI_SUM, world);
@@ -606,5 +650,5 @@ void FixMortarHistory::apply_section()
 double FixMortarHistory::memory_usage()
 {
   return static_cast<double>(atom->nmax) * width() * sizeof(double) +
-         static_cast<double>(store_.slot.capacity()) * (2 * sizeof(double) + sizeof(int));
+         static_cast<double>(store_.slot.capacity()) * ((2 + mortar::kInelasticValues) * sizeof(double) + sizeof(int));
 }

@@ -39,6 +39,7 @@ class FixMortarHistory : public Fix {
   // History of the bonds of neighbor->bondlist, in its order.
   struct Store {
     std::vector<double> r0, us;
+    std::vector<double> inelastic;    // mortar::kInelasticValues per bond
     std::vector<int> slot;    // bond slot of the owner; -1: inactive or broken
     bool valid = false;
     bigint ncalls = -1;       // neighbor->ncalls it was built for
@@ -88,6 +89,13 @@ class FixMortarHistory : public Fix {
 
   // Counters of broken bonds (kept across fix mortar's lifetime and restarts).
   bigint broken_tension = 0, broken_shear = 0;
+  // Energy the bonds of this rank dissipated (inelastic laws, and the
+  // energy of bonds removed when they broke) since the history was made;
+  // the sum over the ranks is fix mortar's f_m[7] (restarts keep it).
+  double dissipated = 0.0;
+  // Intact bonds of this rank with inelastic history (damaged, yielded,
+  // slipped): f_m[8] sums them.
+  bigint inelastic_bonds() ;
   // Bonds found new (no record) when the store was last built, on this rank.
   bigint fresh_bonds = 0;
   // Atoms read by read_data together with bonds since the last setup, on
@@ -116,7 +124,7 @@ class FixMortarHistory : public Fix {
   struct SectionEntry {
     int line;
     tagint id1, id2;
-    double values[4];    // r0 us dx dy
+    double values[mortar::kSectionValues];    // r0 us dx dy n1 n2 s1 s2
   };
   std::vector<SectionEntry> section_entries;    // read, not yet given to the bonds
 

@@ -377,6 +377,23 @@ inline Result evaluate_inelastic(const Kinematics &q, double fraction, State &st
   return out;
 }
 
+// The bond's elastic forces and energy in its present state under its
+// laws, without advancing it (no velocities, no time step, the history
+// copied): what the bond reports between steps. With a history that the
+// last step left, the laws' return mappings have nothing to do.
+inline Result evaluate_static(double dx, double dy, double fraction, const State &state,
+                              const double *h, const Springs &k, const Strength &s,
+                              const Laws &laws)
+{
+  if (!laws.inelastic()) return evaluate_static(dx, dy, fraction, state, k, Strength());
+  Kinematics q;
+  q.dx = dx;
+  q.dy = dy;
+  State copy = state;
+  double history[kInelasticValues] = {h[0], h[1], h[2], h[3]}, dissipated = 0.0;
+  return evaluate_inelastic<false>(q, fraction, copy, history, k, s, laws, 0.0, dissipated);
+}
+
 }    // namespace mortar
 
 #endif

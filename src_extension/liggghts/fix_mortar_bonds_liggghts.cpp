@@ -8,6 +8,7 @@
 #include "fix_mortar_liggghts.h"
 #include "memory.h"
 #include "modify.h"
+#include "mortar_history.h"
 #include "update.h"
 
 #include <cmath>
@@ -20,7 +21,7 @@ using namespace FixConst;
 
 namespace mortar_liggghts {
 
-static const int BOND_COLUMNS = 7;
+static const int BOND_COLUMNS = mortar::kBondColumns;
 
 FixMortarBonds::FixMortarBonds(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), max_rows(0), rows(NULL)
@@ -96,19 +97,14 @@ void FixMortarBonds::fill_rows()
       mortar::State state;
       state.r0 = b[FixMortar::R0];
       state.us = b[FixMortar::US];
+      const mortar::BondCoeff &c = fix->coeff_of(type);
       const mortar::Result law = mortar::evaluate_static(
-          dx, dy, mortar::contact_fraction(atom->radius[i], atom->radius[j]), state, k,
-          mortar::Strength());
+          dx, dy, mortar::contact_fraction(atom->radius[i], atom->radius[j]), state,
+          b + FixMortar::INELASTIC, k, c.strength, c.laws);
       double mid[3] = {x[i][0] + 0.5 * dx, x[i][1] + 0.5 * dy, x[i][2]};
       domain->remap(mid);
-      double *row = rows[n++];
-      row[0] = tag[i];
-      row[1] = tag[j];
-      row[2] = mid[0];
-      row[3] = mid[1];
-      row[4] = law.fn_elastic;
-      row[5] = law.fs_elastic;
-      row[6] = type;
+      mortar::fill_bond_row(rows[n++], tag[i], tag[j], mid[0], mid[1], law.fn_elastic,
+                            law.fs_elastic, type, b + FixMortar::INELASTIC);
     }
   array_local = rows;
   size_local_rows = n;

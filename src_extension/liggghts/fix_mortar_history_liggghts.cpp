@@ -23,8 +23,9 @@ void FixMortarHistory::Store::clear()
   rows.clear();
   slot.clear();
   for (std::vector<double> *v :
-       {&r0, &us, &fraction, &kn, &ks, &cn, &cs, &tension, &cohesion, &friction})
+       {&r0, &us, &fraction, &kn, &ks, &cn, &cs, &tension, &cohesion, &friction, &inelastic})
     v->clear();
+  chunk_inelastic.clear();
 }
 
 void FixMortarHistory::Store::add(int i, int j, int type, int m, const double *b,
@@ -42,6 +43,7 @@ void FixMortarHistory::Store::add(int i, int j, int type, int m, const double *b
   tension.push_back(s.tension);
   cohesion.push_back(s.cohesion);
   friction.push_back(s.friction);
+  inelastic.insert(inelastic.end(), b + INELASTIC, b + NSLOT);
 }
 
 FixMortarHistory::FixMortarHistory(LAMMPS *lmp, int narg, char **arg) :
@@ -103,7 +105,11 @@ void FixMortarHistory::write_back()
   const int n = store.size();
   for (int k = 0; k < n; k++) {
     if (store.slot[k] < 0) continue;
-    bonds[store.rows[3 * k]][store.slot[k] * NSLOT + US] = store.us[k];
+    double *b = bonds[store.rows[3 * k]] + store.slot[k] * NSLOT;
+    b[US] = store.us[k];
+    std::copy(&store.inelastic[k * mortar::kInelasticValues],
+              &store.inelastic[k * mortar::kInelasticValues] + mortar::kInelasticValues,
+              b + INELASTIC);
   }
   store.advanced = false;
 }
@@ -227,29 +233,45 @@ int FixMortarHistory::maxsize_restart()
 
 void FixMortarHistory::write_restart(FILE *fp)
 {
+  double all_dissipated = 0.0;
+  MPI_Allreduce(&dissipated, &all_dissipated, 1, MPI_DOUBLE, MPI_SUM, world);
   if (comm->me != 0) return;
-  const double list[4] = {3.0, static_cast<double>(maxbond), static_cast<double>(broken_tension),
-                          static_cast<double>(broken_shear)};
+  const double list[5] = {4.0, static_cast<double>(maxbond), static_cast<double>(broken_tension),
+                          static_cast<double>(broken_shear), all_dissipated};
   const int size = static_cast<int>(sizeof(list));
   fwrite(&size, sizeof(int), 1, fp);
-  fwrite(list, sizeof(double), 4, fp);
+  fwrite(list, sizeof(double), 5, fp);
 }
 
 void FixMortarHistory::restart(char *buf)
 {
   const double *list = reinterpret_cast<double *>(buf);
-  if (list[0] != 3.0)
+  if (list[0] != 4.0)
     error->all(FLERR, "fix mortar: the restart file's bond record has an unknown format (written "
-                      "by another version of liggghts-mortar)");
+                      "by another version of liggghts-mortar; format 4 holds the inelastic "
+                      "history)");
   grow_slots(static_cast<int>(list[1]));
   broken_tension = static_cast<bigint>(list[2]);
   broken_shear = static_cast<bigint>(list[3]);
+  dissipated = comm->me == 0 ? list[4] : 0.0;    // the sum is what counts
+}
+
+bigint FixMortarHistory::inelastic_bonds()
+{
+  write_back();
+  bigint n = 0;
+  for (int i = 0; i < atom->nlocal; i++)
+    for (int m = 0; m < nbond[i]; m++) {
+      const double *b = bonds[i] + m * NSLOT;
+      if (b[TYPE] != 0.0 && mortar::inelastic_state_set(b + INELASTIC)) n++;
+    }
+  return n;
 }
 
 double FixMortarHistory::memory_usage()
 {
   return static_cast<double>(nmax) * (maxbond * NSLOT * sizeof(double) + sizeof(int)) +
-         static_cast<double>(store.slot.capacity()) * (10 * sizeof(double) + 4 * sizeof(int));
+         static_cast<double>(store.slot.capacity()) * ((10 + mortar::kInelasticValues) * sizeof(double) + 4 * sizeof(int));
 }
 
 }    // namespace mortar_liggghts

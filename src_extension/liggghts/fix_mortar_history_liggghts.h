@@ -16,8 +16,10 @@
 #define MORTAR_FIX_MORTAR_HISTORY_LIGGGHTS_H
 
 #include "fix.h"
+#include "mortar_inelastic.h"
 #include "mortar_law.h"
 
+#include <algorithm>
 #include <vector>
 
 namespace mortar_liggghts {
@@ -31,13 +33,20 @@ class FixMortarHistory : public LAMMPS_NS::Fix {
   // displacement, then the bond's spring and dashpot constants (a cache:
   // they depend on the masses and r0 when given by vp/vs; refreshed at every
   // setup, so that fix_modify bond_coeff or set mass between runs apply).
-  enum { PARTNER = 0, TYPE = 1, R0 = 2, US = 3, KN = 4, KS = 5, CN = 6, CS = 7, NSLOT = 8 };
+  // From INELASTIC on, the history values of the inelastic laws
+  // (mortar_inelastic.h), as in the LAMMPS adapter's records.
+  enum {
+    PARTNER = 0, TYPE = 1, R0 = 2, US = 3, KN = 4, KS = 5, CN = 6, CS = 7, INELASTIC = 8,
+    NSLOT = INELASTIC + mortar::kInelasticValues
+  };
 
   // The bonds in the layout of LAMMPS's bond list.
   struct Store {
     std::vector<int> rows;    // owner, partner (closest image), type; 3 per bond
     std::vector<int> slot;    // the owner's slot, -1 once broken
     std::vector<double> r0, us, fraction, kn, ks, cn, cs, tension, cohesion, friction;
+    std::vector<double> inelastic;        // mortar::kInelasticValues per bond
+    std::vector<char> chunk_inelastic;    // per chunk: a bond of an inelastic type
     bigint ncalls = -1;
     bool valid = false, advanced = false;
     int size() const { return static_cast<int>(slot.size()); }
@@ -70,8 +79,13 @@ class FixMortarHistory : public LAMMPS_NS::Fix {
 
   int bonds_of(int i) const { return nbond[i]; }
   double *slot(int i, int m) { return bonds[i] + m * NSLOT; }
-  // A new bond of local atom i in its next slot (grow_slots first).
-  double *add_slot(int i) { return bonds[i] + NSLOT * nbond[i]++; }
+  // A new bond of local atom i in its next slot, zeroed (grow_slots first).
+  double *add_slot(int i)
+  {
+    double *b = bonds[i] + NSLOT * nbond[i]++;
+    std::fill(b, b + NSLOT, 0.0);
+    return b;
+  }
   int slots_per_atom() const { return maxbond; }
   void grow_slots(int newmax);
 
@@ -82,6 +96,10 @@ class FixMortarHistory : public LAMMPS_NS::Fix {
 
   Store store;
   bigint broken_tension = 0, broken_shear = 0;
+  // Energy the bonds of this rank dissipated (f_m[7] sums the ranks).
+  double dissipated = 0.0;
+  // Intact bonds of this rank with inelastic history (f_m[8] sums them).
+  bigint inelastic_bonds();
 
  private:
   int *nbond;

@@ -92,7 +92,7 @@ FixMortar::FixMortar(LAMMPS *lmp, int narg, char **arg) :
   scalar_flag = 1;
   extscalar = 1;
   vector_flag = 1;
-  size_vector = 5;
+  size_vector = 8;    // f_m[6], bonds turned off, is 0: LIGGGHTS has no delete_bonds
   global_freq = 1;
   extvector = 0;
   virial_flag = 1;
@@ -570,7 +570,14 @@ void FixMortar::refresh_springs()
                         "%lld): the bond is longer than the ghost cutoff covers (%g)", id,
                         static_cast<int>(b[PARTNER]), atom->tag[i],
                         static_cast<long long>(update->ntimestep), reach_));
-      const mortar::Springs k = springs_of(static_cast<int>(b[TYPE]), rmass[i], rmass[j], b[R0]);
+      const int type = static_cast<int>(b[TYPE]);
+      const mortar::Springs k = springs_of(type, rmass[i], rmass[j], b[R0]);
+      const std::string problem =
+          coeff[type].speeds ? mortar::law_problem(coeff[type], k) : std::string();
+      if (!problem.empty())
+        fail_one(format("fix %s mortar bond_coeff %d: bond %d-%d (r0 = %g, springs from vp %g "
+                        "vs %g): %s", id, type, atom->tag[i], static_cast<int>(b[PARTNER]), b[R0],
+                        coeff[type].vp, coeff[type].vs, problem.c_str()));
       b[KN] = k.kn;
       b[KS] = k.ks;
       b[CN] = k.cn;
@@ -652,6 +659,12 @@ void FixMortar::build_store()
       const mortar::Strength &st = coeff[type].strength;
       h->store.add(i, j, type, m, b, mortar::contact_fraction(radius[i], radius[j]), st);
     }
+  // chunks with a bond of an inelastic type take the laws' scalar path
+  const int nbond = h->store.size();
+  h->store.chunk_inelastic.assign((nbond + mortar::kChunkSize - 1) / mortar::kChunkSize, 0);
+  for (int k = 0; k < nbond; k++)
+    if (coeff[h->store.rows[3 * k + 2]].laws.inelastic())
+      h->store.chunk_inelastic[k / mortar::kChunkSize] = 1;
   h->store.ncalls = neighbor->ncalls;
   h->store.valid = true;
   h->store.advanced = false;
@@ -674,6 +687,13 @@ template <bool DAMPED> void FixMortar::eval_bonds(double dt, int vflag)
   in.kn_type = in.ks_type = no_types;    // every bond reads its own constants
   in.strength_type = no_strength;
   in.dt = dt;
+  // the inelastic pass reads strengths and laws by type
+  std::vector<mortar::Strength> strength_type(nbondtypes + 1);
+  std::vector<mortar::Laws> laws_type(nbondtypes + 1);
+  for (int t = 1; t <= nbondtypes; t++) {
+    strength_type[t] = coeff[t].strength;
+    laws_type[t] = coeff[t].laws;
+  }
   mortar::LawChunk out;
   bool broke = false;
   for (int start = 0; start < nbond; start += mortar::kChunkSize) {
@@ -690,7 +710,18 @@ template <bool DAMPED> void FixMortar::eval_bonds(double dt, int vflag)
     in.tension_bond = &h->store.tension[start];
     in.cohesion_bond = &h->store.cohesion[start];
     in.friction_bond = &h->store.friction[start];
-    const int flags = mortar::law_pass<DAMPED, true, true, false>(in, count, 0, out);
+    const bool inelastic = h->store.chunk_inelastic[start / mortar::kChunkSize] != 0;
+    int flags;
+    if (inelastic) {
+      in.inelastic = &h->store.inelastic[start * mortar::kInelasticValues];
+      in.laws_type = laws_type.data();
+      in.strength_type = strength_type.data();
+      flags = mortar::inelastic_pass<DAMPED>(in, count, out);
+      in.strength_type = no_strength;
+      h->dissipated += out.dissipated;
+    } else {
+      flags = mortar::law_pass<DAMPED, true, true, false>(in, count, 0, out);
+    }
     if (flags & mortar::LawChunk::nonfinite)
       for (int c = 0; c < count; c++)
         if (rows[3 * c + 2] > 0 && !std::isfinite(out.fx[c] + out.fy[c] + h->store.us[start + c]))
@@ -699,6 +730,9 @@ template <bool DAMPED> void FixMortar::eval_bonds(double dt, int vflag)
       for (int c = 0; c < count; c++) {
         if (!out.failure[c]) continue;
         const int i = rows[3 * c], j = rows[3 * c + 1];
+        if (!inelastic)    // the inelastic pass counted its breaks' energy already
+          h->dissipated += mortar::brittle_release(out.fn_el[c], out.fs_el[c],
+                                                   h->store.kn[start + c], h->store.ks[start + c]);
         double mid[3] = {0.5 * (x[i][0] + x[j][0]), 0.5 * (x[i][1] + x[j][1]),
                          0.5 * (x[i][2] + x[j][2])};
         domain->remap(mid);
@@ -863,6 +897,17 @@ double FixMortar::compute_vector(int n)
         dtcrit_step = update->ntimestep;
       }
       return dtcrit_value;
+    case 6: {
+      double all = 0.0;
+      MPI_Allreduce(&h->dissipated, &all, 1, MPI_DOUBLE, MPI_SUM, world);
+      return all;
+    }
+    case 7: {
+      const bigint mine = h->inelastic_bonds();
+      bigint all = 0;
+      MPI_Allreduce(const_cast<bigint *>(&mine), &all, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+      return static_cast<double>(all);
+    }
   }
   return 0.0;
 }
@@ -876,7 +921,7 @@ void FixMortar::write_restart(FILE *fp)
   process_breaks();    // every rank writes its part of the restart: collective
   if (comm->me != 0) return;
   std::vector<double> list;
-  list.push_back(3.0);    // format version (3: bonds in MORTAR_HISTORY)
+  list.push_back(4.0);    // format version (4: the coefficients of the inelastic laws)
   list.push_back(nbondtypes);
   for (int t = 1; t <= nbondtypes; t++) {
     double row[mortar::kCoeffDoubles];
@@ -891,15 +936,19 @@ void FixMortar::write_restart(FILE *fp)
 void FixMortar::restart(char *buf)
 {
   const double *list = reinterpret_cast<double *>(buf);
-  if (list[0] != 3.0)
-    fail_all(format("fix %s mortar: the restart file's fix mortar record has an unknown format",
-                    id));
+  if (list[0] != 4.0)
+    fail_all(format("fix %s mortar: the restart file's fix mortar record has an unknown format "
+                    "(written by another version of liggghts-mortar)", id));
   const int ntypes = static_cast<int>(list[1]);
   if (ntypes != nbondtypes)
     fail_all(format("fix %s mortar: the restart file has %d bond types, this fix %d: give "
                     "'bondtypes %d'", id, ntypes, nbondtypes, ntypes));
-  for (int t = 1; t <= nbondtypes; t++)
-    coeff[t] = mortar::unpack_coeff(list + 2 + mortar::kCoeffDoubles * (t - 1));
+  try {
+    for (int t = 1; t <= nbondtypes; t++)
+      coeff[t] = mortar::unpack_coeff(list + 2 + mortar::kCoeffDoubles * (t - 1));
+  } catch (mortar::InputError &e) {
+    fail_all(format("fix %s mortar: %s", id, e.what()));
+  }
 }
 
 /* ---- communication ------------------------------------------------------ */

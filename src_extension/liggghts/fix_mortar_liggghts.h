@@ -41,12 +41,14 @@ class FixMortar : public LAMMPS_NS::Fix {
   enum {
     PARTNER = FixMortarHistory::PARTNER, TYPE = FixMortarHistory::TYPE, R0 = FixMortarHistory::R0,
     US = FixMortarHistory::US, KN = FixMortarHistory::KN, KS = FixMortarHistory::KS,
-    CN = FixMortarHistory::CN, CS = FixMortarHistory::CS, NSLOT = FixMortarHistory::NSLOT
+    CN = FixMortarHistory::CN, CS = FixMortarHistory::CS,
+    INELASTIC = FixMortarHistory::INELASTIC, NSLOT = FixMortarHistory::NSLOT
   };
 
   // Coefficients of one bond type: the keywords of LAMMPS's bond_coeff
   // mortar, parsed by the shared code (mortar_coeff.h).
   using Coeff = mortar::BondCoeff;
+  const Coeff &coeff_of(int type) const { return coeff[type]; }
 
   FixMortar(LAMMPS_NS::LAMMPS *, int, char **);
   ~FixMortar();

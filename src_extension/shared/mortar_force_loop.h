@@ -11,6 +11,7 @@
 #ifndef MORTAR_FORCE_LOOP_H
 #define MORTAR_FORCE_LOOP_H
 
+#include "mortar_inelastic.h"
 #include "mortar_law.h"
 
 #include <cmath>
@@ -41,6 +42,7 @@ struct LawChunk {
   alignas(64) double fx[size], fy[size], ti[size], tj[size];
   alignas(64) double fn_el[size], fs_el[size], energy[size];
   alignas(64) int failure[size];
+  double dissipated;    // by the chunk's bonds this step (inelastic_pass only)
 };
 
 // What the law reads for a chunk: LAMMPS's flat per-atom arrays, the bond
@@ -54,6 +56,10 @@ struct LawInput {
   const double *kn_type, *ks_type;
   const Strength *strength_type;
   double dt;
+  // for inelastic_pass: the chunk's history values (kInelasticValues per
+  // bond, advanced in place) and the laws per type
+  double *inelastic;
+  const Laws *laws_type;
 };
 
 // One bond of a chunk: scalars in, arrays out, so that the calling
@@ -124,6 +130,59 @@ MORTAR_LAW_PASS_TARGETS int law_pass(const LawInput &in, int count, int uniform_
         UNIFORM ? uniform.friction : friction_bond[c], dt);
   }
   return flags;
+}
+
+// The law for `count` bonds of which some have a type with an inelastic
+// law (mortar_inelastic.h): one bond after the other, each by its type's
+// laws (brittle types as the vectorised pass gives them). Springs per bond
+// when the adapter keeps them (kn_bond non-null), otherwise per type;
+// dashpots per bond with DAMPED. out.dissipated gets the chunk's sum.
+template <bool DAMPED>
+int inelastic_pass(const LawInput &in, int count, LawChunk &out)
+{
+  int flags = 0;
+  out.dissipated = 0.0;
+  for (int c = 0; c < count; c++) {
+    const int i3 = 3 * in.rows[3 * c], j3 = 3 * in.rows[3 * c + 1], type = in.rows[3 * c + 2];
+    if (type <= 0) {
+      out.fx[c] = out.fy[c] = out.ti[c] = out.tj[c] = out.energy[c] = 0.0;
+      out.fn_el[c] = out.fs_el[c] = 0.0;
+      out.failure[c] = 0;
+      continue;
+    }
+    const Kinematics q{in.x[j3] - in.x[i3], in.x[j3 + 1] - in.x[i3 + 1], in.v[j3] - in.v[i3],
+                       in.v[j3 + 1] - in.v[i3 + 1], in.omega[i3 + 2], in.omega[j3 + 2]};
+    const Springs k{in.kn_bond ? in.kn_bond[c] : in.kn_type[type],
+                    in.kn_bond ? in.ks_bond[c] : in.ks_type[type], DAMPED ? in.cn_bond[c] : 0.0,
+                    DAMPED ? in.cs_bond[c] : 0.0};
+    State state{in.r0[c], in.us[c]};
+    double dissipated = 0.0;
+    const Result r = evaluate_inelastic<DAMPED>(q, in.fraction[c], state,
+                                                in.inelastic + c * kInelasticValues, k,
+                                                in.strength_type[type], in.laws_type[type], in.dt,
+                                                dissipated);
+    in.us[c] = state.us;
+    out.fx[c] = r.fx;
+    out.fy[c] = r.fy;
+    out.ti[c] = r.ti;
+    out.tj[c] = r.tj;
+    out.fn_el[c] = r.fn_elastic;
+    out.fs_el[c] = r.fs_elastic;
+    out.energy[c] = r.energy;
+    out.failure[c] = static_cast<int>(r.failure);
+    out.dissipated += dissipated;
+    if (r.failure != Failure::none) flags |= LawChunk::broken;
+    if (!(std::fabs(r.fn + r.fs) <= std::numeric_limits<double>::max()))
+      flags |= LawChunk::nonfinite;
+  }
+  return flags;
+}
+
+// Energy a brittle bond held when it broke, from its elastic forces (what
+// the vectorised pass reports at failure): it leaves with the bond.
+inline double brittle_release(double fn_el, double fs_el, double kn, double ks)
+{
+  return 0.5 * (fn_el * fn_el / kn + fs_el * fs_el / ks);
 }
 
 // Second pass: the chunk's forces and torques onto the atoms, in bond

@@ -12,6 +12,8 @@
 #ifndef MORTAR_HISTORY_H
 #define MORTAR_HISTORY_H
 
+#include "mortar_inelastic.h"
+
 #include <mpi.h>
 
 #include <algorithm>
@@ -25,8 +27,37 @@ namespace mortar {
 // displacement; DX, DY: the centre-to-centre vector x_j - x_i when the
 // record was last written outside the time integration (end of a run,
 // restart and data files), so that a move of the atoms between runs
-// (displace_atoms, set) reaches the tangential spring at the next setup.
-enum HistoryField { PARTNER = 0, R0 = 1, US = 2, DX = 3, DY = 4, kHistoryFields = 5 };
+// (displace_atoms, set) reaches the tangential spring at the next setup;
+// from INELASTIC on, the kInelasticValues history values of the inelastic
+// laws (mortar_inelastic.h: damage, plastic elongation and back force,
+// plastic slip, ...), zero for a brittle bond.
+enum HistoryField {
+  PARTNER = 0, R0 = 1, US = 2, DX = 3, DY = 4, INELASTIC = 5,
+  kHistoryFields = INELASTIC + kInelasticValues
+};
+
+// The values of a record a data-file line carries, after the two atom IDs:
+// r0 us dx dy and the inelastic values, in this order.
+constexpr int kSectionValues = kHistoryFields - 1;
+constexpr const char *kSectionColumns = "id1 id2 r0 us dx dy n1 n2 s1 s2";
+
+// The rows of the bond listing (fix mortar ... bonds N, both engines):
+// id1 id2 xmid ymid fn fs type, then the inelastic history n1 n2 s1 s2
+// (mortar_inelastic.h: InelasticValue).
+constexpr int kBondColumns = 7 + kInelasticValues;
+
+inline void fill_bond_row(double *row, double id1, double id2, double xmid, double ymid,
+                          double fn, double fs, int type, const double *inelastic)
+{
+  row[0] = id1;
+  row[1] = id2;
+  row[2] = xmid;
+  row[3] = ymid;
+  row[4] = fn;
+  row[5] = fs;
+  row[6] = type;
+  for (int k = 0; k < kInelasticValues; k++) row[7 + k] = inelastic[k];
+}
 
 // Match the records of one atom to its bond partners. `partners[m]` (m <
 // nbond) are the partner IDs of its bond list, `records` holds `capacity`
