@@ -260,8 +260,10 @@ struct Laws {
 //   steel:            NORMAL_A = plastic elongation dp, NORMAL_B = back force
 //   shear softening:  SHEAR_A = plastic slip sp, SHEAR_B = accumulated |slip| kappa
 //   bond-slip:        SHEAR_A = plastic slip sp, SHEAR_B = largest |slip| smax
+//                     once it passed s2 (before, the law does not use it)
 // All zero for a brittle bond and for a bond that has not left its
-// elastic range (f_m[8] counts the bonds with any non-zero).
+// elastic range (f_m[8] counts the bonds with any non-zero): dmax is kept
+// only beyond the peak opening Ft/kn, where the secant starts to fall.
 enum InelasticValue { NORMAL_A = 0, NORMAL_B = 1, SHEAR_A = 2, SHEAR_B = 3, kInelasticValues = 4 };
 
 inline bool inelastic_state_set(const double *h)
@@ -284,6 +286,9 @@ inline LawPart normal_part(const Laws &laws, const Springs &k, const Strength &s
     const NormalSoftening p{k.kn, s.tension, laws.gn};
     const double before = softening_normal_dissipation(p, h[NORMAL_A]);
     const SofteningResult r = softening_normal(p, d, h[NORMAL_A]);
+    // below the peak opening the secant is kn: no damage to remember (and
+    // the bond is not counted as damaged)
+    if (h[NORMAL_A] <= p.ft / p.kn) h[NORMAL_A] = 0.0;
     out.force = r.fn;
     out.energy = 0.5 * r.fn * d;    // secant (or kn in compression): F d / 2
     out.dissipated = softening_normal_dissipation(p, h[NORMAL_A]) - before;
@@ -339,7 +344,8 @@ inline LawPart shear_part(const Laws &laws, const Springs &k, const Strength &s,
     const double sp_before = st.sp;
     out.force = bond_slip_shear(p, us, st);
     h[SHEAR_A] = st.sp;
-    h[SHEAR_B] = st.smax;
+    // the largest slip matters once it passes s2 (the decay's damage)
+    h[SHEAR_B] = st.smax > p.s2 ? st.smax : 0.0;
     out.energy = 0.5 * k.ks * (us - st.sp) * (us - st.sp);
     // the force at the end of the step on the step's plastic slip: first
     // order in the slip increment (exact on the plateau and the residual)

@@ -14,6 +14,7 @@
 #include "mortar_inelastic.h"
 #include "mortar_law.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -156,11 +157,16 @@ int inelastic_pass(const LawInput &in, int count, LawChunk &out)
                     in.kn_bond ? in.ks_bond[c] : in.ks_type[type], DAMPED ? in.cn_bond[c] : 0.0,
                     DAMPED ? in.cs_bond[c] : 0.0};
     State state{in.r0[c], in.us[c]};
+    // A setup (dt = 0) recomputes the forces of a step already taken: the
+    // laws act on a copy of the history, so that a restart's setup cannot
+    // add round-off flow that the uninterrupted run would not have.
+    double *h = in.inelastic + c * kInelasticValues, copy[kInelasticValues];
+    if (in.dt == 0.0) h = std::copy(h, h + kInelasticValues, copy) - kInelasticValues;
     double dissipated = 0.0;
-    const Result r = evaluate_inelastic<DAMPED>(q, in.fraction[c], state,
-                                                in.inelastic + c * kInelasticValues, k,
+    const Result r = evaluate_inelastic<DAMPED>(q, in.fraction[c], state, h, k,
                                                 in.strength_type[type], in.laws_type[type], in.dt,
                                                 dissipated);
+    if (in.dt == 0.0) dissipated = r.failure != Failure::none ? r.energy : 0.0;
     in.us[c] = state.us;
     out.fx[c] = r.fx;
     out.fy[c] = r.fy;
