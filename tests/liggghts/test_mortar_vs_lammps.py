@@ -18,7 +18,7 @@ import lgtest as lg
 # bonds contribute in both engines
 THERMO = ("compute tt all temp\ncompute pv all pressure tt virial\n"
           "thermo_style custom step f_m[1] f_m[2] f_m[3] f_m[4] f_m[5] ke c_pv[1] c_pv[2] "
-          "c_pv[4]\n"
+          "c_pv[4] f_m[7] f_m[8]\n"
           "thermo_modify norm no format float %.17g\nthermo 100\n")
 
 
@@ -76,6 +76,8 @@ def check_same(out, tol_state=1e-10, tol_force=1e-9):
     assert np.allclose(ta[:, 5], tg[:, 5], rtol=1e-12, atol=0)  # dt_crit
     scale = np.abs(ta[:, 7:10]).max()
     assert scale > 0 and np.max(np.abs(ta[:, 7:10] - tg[:, 7:10])) < 1e-9 * scale  # virial
+    assert np.allclose(ta[:, 10], tg[:, 10], rtol=1e-9, atol=1e-14)   # dissipated energy
+    assert np.array_equal(ta[:, 11], tg[:, 11])                       # inelastic bonds
     return len(ba)
 
 
@@ -87,6 +89,26 @@ def test_same_as_lammps(tmp_path, case):
     assert nbreak >= 2, "the scene should break bonds"
     assert out["liggghts"]["run"].blocks[-1][-1, 1] + nbreak == \
         out["liggghts"]["run"].blocks[0][0, 1]                 # intact + broken = created
+
+
+# the inelastic laws (bond_coeff gn, gs, yield, bondslip): the same kernel
+# behind both adapters, the same history
+INELASTIC_CASES = {
+    "softening-normal-and-shear": (0.45, "kn 900 ks 300 tension 0.3 gn 1e-4 cohesion 0.25 "
+                                         "friction 0.5 gs 2e-4"),
+    "steel-and-bondslip-vp-damped": (0.45, "vp 30 vs 17 yield 0.3 harden 0.05 rupture 0.0008 "
+                                           "bondslip 0.2 s1 0.0005 s2 0.001 s3 0.003 damp 0.05"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(INELASTIC_CASES))
+def test_inelastic_laws_as_in_lammps(tmp_path, case):
+    radius, coeff = INELASTIC_CASES[case]
+    out = run_pair_of_engines(tmp_path, patch(radius, coeff), 3000)
+    nbreak = check_same(out)
+    thermo = out["lammps"]["run"].blocks[-1]
+    assert thermo[:, 11].max() >= 3, "bonds should leave their elastic range"
+    assert thermo[-1, 10] > 0.0 and nbreak >= 1
 
 
 def test_same_as_lammps_two_ranks(tmp_path):
