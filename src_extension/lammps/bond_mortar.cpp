@@ -307,10 +307,11 @@ template <bool DAMPED, bool PERBOND, bool EVFLAG> void BondMortar::eval()
     const bool inelastic = chunk_inelastic_[chunk] != 0;
     int flags;
     if (inelastic) {
-      in.inelastic = store.inelastic.data() + start * mortar::kInelasticValues;
+      for (int k = 0; k < mortar::kInelasticValues; k++)
+        in.inelastic[k] = store.inelastic[k].data() + start;
       in.laws_type = laws_type.data();
-      flags = mortar::inelastic_pass<DAMPED>(in, count, out);
-      history->dissipated += out.dissipated;
+      flags = mortar::laws_pass<DAMPED, PERBOND>(in, count, uniform_type, out);
+      history->dissipated += out.dissipated_sum(count);
     } else if (uniform_type > 0) {
       flags = mortar::law_pass<DAMPED, PERBOND, EVFLAG, true>(in, count, uniform_type, out);
     } else {
@@ -356,7 +357,7 @@ void BondMortar::break_bonds(int start, int count, const LawChunk &out, bool ine
     if (!out.failure[c]) continue;
     const int i = rows[3 * c], j = rows[3 * c + 1], type = rows[3 * c + 2];
     const int m = slot[start + c];
-    if (!inelastic_chunk) {    // inelastic_pass counted its breaks' energy already
+    if (!inelastic_chunk) {    // the passes of the laws counted their breaks' energy already
       const int n = start + c;
       const double kn = kn_.empty() ? kn_type[type] : kn_[n];
       const double ks = ks_.empty() ? ks_type[type] : ks_[n];

@@ -150,7 +150,7 @@ void FixMortarHistory::build_store()
   tagint *tag = atom->tag;
   store_.r0.assign(nbondlist, 0.0);
   store_.us.assign(nbondlist, 0.0);
-  store_.inelastic.assign(static_cast<size_t>(nbondlist) * mortar::kInelasticValues, 0.0);
+  for (std::vector<double> &h : store_.inelastic) h.assign(nbondlist, 0.0);
   store_.slot.assign(nbondlist, -1);
   fresh_bonds = 0;
   for (int n = 0; n < nbondlist; n++) {
@@ -181,7 +181,7 @@ void FixMortarHistory::build_store()
     }
     store_.r0[n] = rec[R0];
     store_.us[n] = rec[US];
-    std::copy(rec + INELASTIC, rec + F, &store_.inelastic[n * mortar::kInelasticValues]);
+    for (int k = 0; k < mortar::kInelasticValues; k++) store_.inelastic[k][n] = rec[INELASTIC + k];
     store_.slot[n] = m;
   }
   store_.valid = true;
@@ -211,8 +211,7 @@ void FixMortarHistory::write_back_impl(bool with_positions)
     const int i = bondlist[n][0], j = bondlist[n][1];
     double *rec = records_of(i) + m * F;
     rec[US] = store_.us[n];
-    const double *h = &store_.inelastic[n * mortar::kInelasticValues];
-    std::copy(h, h + mortar::kInelasticValues, rec + INELASTIC);
+    for (int k = 0; k < mortar::kInelasticValues; k++) rec[INELASTIC + k] = store_.inelastic[k][n];
     if (with_positions) {
       rec[DX] = x[j][0] - x[i][0];
       rec[DY] = x[j][1] - x[i][1];

@@ -39,7 +39,7 @@ class FixMortarHistory : public Fix {
   // History of the bonds of neighbor->bondlist, in its order.
   struct Store {
     std::vector<double> r0, us;
-    std::vector<double> inelastic;    // mortar::kInelasticValues per bond
+    std::vector<double> inelastic[mortar::kInelasticValues];    // one array per value
     std::vector<int> slot;    // bond slot of the owner; -1: inactive or broken
     bool valid = false;
     bigint ncalls = -1;       // neighbor->ncalls it was built for

@@ -17,6 +17,7 @@
 #include "mortar_law.h"
 
 #include <cmath>
+#include <type_traits>
 
 namespace mortar {
 
@@ -41,28 +42,32 @@ struct NormalSoftening {
 // G below which the softening branch would rise (snap-back): an input error.
 inline double smallest_work_of_separation(double kn, double ft) { return ft * ft / (2.0 * kn); }
 
-inline double softening_envelope(const NormalSoftening &p, double d)
+// The laws below are written with selects rather than branches, so that
+// the engines' force loops can evaluate them for many bonds at once (one
+// vector lane per bond); results are the same either way.
+
+MORTAR_INLINE double softening_envelope(const NormalSoftening &p, double d)
 {
   const double d0 = p.ft / p.kn, du = 2.0 * p.g / p.ft;
-  if (d <= d0) return p.kn * d;
-  if (d >= du) return 0.0;
-  return p.ft * (du - d) / (du - d0);
+  const double slope = p.ft / (du - d0);    // of the falling branch (per type: hoisted)
+  return d <= d0 ? p.kn * d : (d >= du ? 0.0 : slope * (du - d));
 }
 
+// The flags of these results are ints, not bools: GCC 12 keeps a struct
+// with a bool member in memory, which stops the force loops' vectoriser.
 struct SofteningResult {
   double fn;       // normal force
-  bool broken;     // the opening reached d_u
+  int broken;      // the opening reached d_u
 };
 
 // Normal force at opening d; dmax is advanced (history).
-inline SofteningResult softening_normal(const NormalSoftening &p, double d, double &dmax)
+MORTAR_INLINE SofteningResult softening_normal(const NormalSoftening &p, double d, double &dmax)
 {
-  if (d > dmax) dmax = d;
-  const double du = 2.0 * p.g / p.ft;
-  if (d <= 0.0) return {p.kn * d, dmax >= du};
-  const double d0 = p.ft / p.kn;
-  const double secant = dmax <= d0 ? p.kn : softening_envelope(p, dmax) / dmax;
-  return {secant * d, dmax >= du};
+  const double reached = d > dmax ? d : dmax;
+  dmax = reached;
+  const double d0 = p.ft / p.kn, du = 2.0 * p.g / p.ft;
+  const double secant = reached <= d0 ? p.kn : softening_envelope(p, reached) / reached;
+  return {d <= 0.0 ? p.kn * d : secant * d, reached >= du};
 }
 
 // ---------------------------------------------------------------------------
@@ -93,36 +98,43 @@ struct ShearState {
 
 struct ShearResult {
   double fs;        // tangential force (on j along t)
-  bool broken;      // cohesion exhausted
+  int broken;       // cohesion exhausted
 };
 
-inline double softened_cohesion(const ShearSoftening &p, double kappa)
+MORTAR_INLINE double softened_cohesion(const ShearSoftening &p, double kappa)
 {
   const double ku = 2.0 * p.g / p.cohesion;
-  return kappa >= ku ? 0.0 : p.cohesion * (1.0 - kappa / ku);
+  const double rate = p.cohesion / ku;    // cohesion lost per unit of kappa (per type)
+  return kappa >= ku ? 0.0 : p.cohesion - rate * kappa;
 }
 
 // Tangential force at slip us under normal force fn; the state advances
 // (return mapping of the linear softening: the trial force beyond the
-// capacity flows back onto it with the plastic modulus -c/kappa_u).
-inline ShearResult softening_shear(const ShearSoftening &p, double us, double fn, ShearState &s)
+// capacity flows back onto it with the plastic modulus -c/kappa_u; a flow
+// that would pass exhaustion ends on the pure friction capacity).
+// flow = false: the trial force only, no flow (a setup's recomputation of
+// a step already taken, where the state is on or inside the capacity: the
+// trial is then the step's force bit for bit, so a restart continues as if
+// uninterrupted).
+MORTAR_INLINE ShearResult softening_shear(const ShearSoftening &p, double us, double fn,
+                                          ShearState &s, bool flow_allowed = true)
 {
   const double ku = 2.0 * p.g / p.cohesion;
   const double compression = fn < 0.0 ? -fn : 0.0;
   const double trial = -p.ks * (us - s.sp);
+  const double size = std::fabs(trial);
   const double capacity = softened_cohesion(p, s.kappa) + p.friction * compression;
-  const double excess = std::fabs(trial) - capacity;
-  if (excess <= 0.0) return {trial, s.kappa >= ku};
+  const double excess = size - capacity;
+  const bool flows = flow_allowed && excess > 0.0;
+  // reciprocals of per-type constants: multiplications in the force loops
+  const double inv_modulus = 1.0 / (p.ks - p.cohesion / ku), inv_ks = 1.0 / p.ks;
+  const double softening_flow = excess * inv_modulus;
+  const bool exhausts = s.kappa + softening_flow > ku;
+  const double flow = exhausts ? (size - p.friction * compression) * inv_ks : softening_flow;
   const double direction = trial > 0.0 ? 1.0 : -1.0;    // of the force
-  double flow = excess / (p.ks - p.cohesion / ku);     // the plastic slip increment
-  if (s.kappa + flow > ku) {                          // past exhaustion: pure friction
-    flow = (std::fabs(trial) - p.friction * compression) / p.ks;
-    s.kappa = ku;
-  } else {
-    s.kappa += flow;
-  }
-  s.sp -= direction * flow;    // fs = -ks (us - sp): the slip follows the force's opposite
-  return {-p.ks * (us - s.sp), s.kappa >= ku};
+  s.kappa = flows ? (exhausts ? ku : s.kappa + softening_flow) : s.kappa;
+  s.sp = flows ? s.sp - direction * flow : s.sp;    // fs = -ks (us - sp)
+  return {flows ? -p.ks * (us - s.sp) : trial, s.kappa >= ku};
 }
 
 // ---------------------------------------------------------------------------
@@ -151,22 +163,23 @@ struct SteelState {
 
 struct SteelResult {
   double fn;
-  bool ruptured;
+  int ruptured;
 };
 
-inline SteelResult steel_normal(const Steel &p, double d, double r0, SteelState &s)
+// flow = false: the trial force only (as for softening_shear).
+MORTAR_INLINE SteelResult steel_normal(const Steel &p, double d, double r0, SteelState &s,
+                                       bool flow_allowed = true)
 {
   const double plastic_modulus = p.kn * p.harden / (1.0 - p.harden);
   const double trial = p.kn * (d - s.dp);
   const double xi = trial - s.alpha;
   const double excess = std::fabs(xi) - p.fy;
-  if (excess > 0.0) {
-    const double direction = xi > 0.0 ? 1.0 : -1.0;
-    const double dl = excess / (p.kn + plastic_modulus);
-    s.dp += direction * dl;
-    s.alpha += direction * plastic_modulus * dl;
-  }
-  return {p.kn * (d - s.dp), d / r0 >= p.rupture};
+  const bool yields = flow_allowed && excess > 0.0;
+  const double direction = xi > 0.0 ? 1.0 : -1.0;
+  const double dl = excess * (1.0 / (p.kn + plastic_modulus));    // a per-type reciprocal
+  s.dp = yields ? s.dp + direction * dl : s.dp;
+  s.alpha = yields ? s.alpha + direction * plastic_modulus * dl : s.alpha;
+  return {p.kn * (d - s.dp), d >= p.rupture * r0};    // strain d / r0 >= e
 }
 
 // ---------------------------------------------------------------------------
@@ -204,8 +217,10 @@ inline double bond_slip_envelope(const BondSlip &p, double s)
   return p.fres;
 }
 
-// Tangential force at slip us (fs = -ks (us - sp)); the state advances.
-inline double bond_slip_shear(const BondSlip &p, double us, BondSlipState &s)
+// Tangential force at slip us (fs = -ks (us - sp)); the state advances
+// (flow = false: the trial force only, as for softening_shear).
+inline double bond_slip_shear(const BondSlip &p, double us, BondSlipState &s,
+                              bool flow_allowed = true)
 {
   const double slip = std::fabs(us);
   if (slip > s.smax) s.smax = slip;
@@ -215,10 +230,10 @@ inline double bond_slip_shear(const BondSlip &p, double us, BondSlipState &s)
     capacity = capacity < damaged ? capacity : damaged;
   }
   const double trial = -p.ks * (us - s.sp);
-  if (std::fabs(trial) <= capacity) return trial;
+  if (!flow_allowed || std::fabs(trial) <= capacity) return trial;
   const double direction = trial > 0.0 ? 1.0 : -1.0;
   s.sp = us + direction * capacity / p.ks;    // -ks (us - sp) = direction x capacity
-  return direction * capacity;
+  return -p.ks * (us - s.sp);
 }
 
 // ---------------------------------------------------------------------------
@@ -228,13 +243,12 @@ inline double bond_slip_shear(const BondSlip &p, double us, BondSlipState &s)
 // Normal softening with the largest opening dmax: the area under the
 // envelope up to dmax less the energy the secant still stores there
 // (damage dissipates only while dmax grows, so this is path-independent).
-inline double softening_normal_dissipation(const NormalSoftening &p, double dmax)
+MORTAR_INLINE double softening_normal_dissipation(const NormalSoftening &p, double dmax)
 {
   const double d0 = p.ft / p.kn, du = 2.0 * p.g / p.ft;
-  if (dmax <= d0) return 0.0;
-  if (dmax >= du) return p.g;
   const double f = softening_envelope(p, dmax);
-  return 0.5 * p.ft * d0 + 0.5 * (p.ft + f) * (dmax - d0) - 0.5 * f * dmax;
+  const double partial = 0.5 * p.ft * d0 + 0.5 * (p.ft + f) * (dmax - d0) - 0.5 * f * dmax;
+  return dmax <= d0 ? 0.0 : (dmax >= du ? p.g : partial);
 }
 
 // ---------------------------------------------------------------------------
@@ -266,47 +280,73 @@ struct Laws {
 // only beyond the peak opening Ft/kn, where the secant starts to fall.
 enum InelasticValue { NORMAL_A = 0, NORMAL_B = 1, SHEAR_A = 2, SHEAR_B = 3, kInelasticValues = 4 };
 
+// The four values of one bond as the laws use them (a struct rather than an
+// array, so that the force loops keep them in registers).
+struct InelasticState {
+  double normal_a = 0.0, normal_b = 0.0, shear_a = 0.0, shear_b = 0.0;
+};
+
+// From and to storage that holds the values in InelasticValue order.
+inline InelasticState load_inelastic(const double *h)
+{
+  return {h[NORMAL_A], h[NORMAL_B], h[SHEAR_A], h[SHEAR_B]};
+}
+
+inline void store_inelastic(const InelasticState &h, double *out)
+{
+  out[NORMAL_A] = h.normal_a;
+  out[NORMAL_B] = h.normal_b;
+  out[SHEAR_A] = h.shear_a;
+  out[SHEAR_B] = h.shear_b;
+}
+
 inline bool inelastic_state_set(const double *h)
 {
   return h[NORMAL_A] != 0.0 || h[NORMAL_B] != 0.0 || h[SHEAR_A] != 0.0 || h[SHEAR_B] != 0.0;
 }
 
 // Elastic (and hardening) normal force, stored energy and dissipation of
-// one step; `broken` when the law says the bond is gone.
+// one step; `broken` when the law says the bond is gone. The law is a
+// template argument, so that a force loop over bonds of one type has no
+// branch on it (normal_part, shear_part: the same for a law chosen at run
+// time).
 struct LawPart {
   double force = 0.0, energy = 0.0, dissipated = 0.0;
   bool broken = false;
 };
 
-inline LawPart normal_part(const Laws &laws, const Springs &k, const Strength &s, double d,
-                           double r0, double *h)
+template <NormalLaw N, bool FLOW = true>
+MORTAR_INLINE LawPart normal_part_of(const Laws &laws, const Springs &k, const Strength &s, double d,
+                              double r0, InelasticState &h)
 {
   LawPart out;
-  if (laws.normal == NormalLaw::softening) {
+  if (N == NormalLaw::softening) {
     const NormalSoftening p{k.kn, s.tension, laws.gn};
-    const double before = softening_normal_dissipation(p, h[NORMAL_A]);
-    const SofteningResult r = softening_normal(p, d, h[NORMAL_A]);
+    const double before = softening_normal_dissipation(p, h.normal_a);
+    const SofteningResult r = softening_normal(p, d, h.normal_a);
     // below the peak opening the secant is kn: no damage to remember (and
     // the bond is not counted as damaged)
-    if (h[NORMAL_A] <= p.ft / p.kn) h[NORMAL_A] = 0.0;
+    h.normal_a = h.normal_a <= p.ft / p.kn ? 0.0 : h.normal_a;
     out.force = r.fn;
     out.energy = 0.5 * r.fn * d;    // secant (or kn in compression): F d / 2
-    out.dissipated = softening_normal_dissipation(p, h[NORMAL_A]) - before;
+    out.dissipated = softening_normal_dissipation(p, h.normal_a) - before;
     out.broken = r.broken;
-  } else if (laws.normal == NormalLaw::steel) {
+  } else if (N == NormalLaw::steel) {
     const Steel p{k.kn, laws.fy, laws.harden, laws.rupture};
-    SteelState st{h[NORMAL_A], h[NORMAL_B]};
+    SteelState st{h.normal_a, h.normal_b};
     const double dp_before = st.dp;
-    const SteelResult r = steel_normal(p, d, r0, st);
-    h[NORMAL_A] = st.dp;
-    h[NORMAL_B] = st.alpha;
+    const SteelResult r = steel_normal(p, d, r0, st, FLOW);
+    h.normal_a = st.dp;
+    h.normal_b = st.alpha;
     const double elastic = d - st.dp;
-    const double hardening = p.harden > 0.0 ? p.kn * p.harden / (1.0 - p.harden) : 0.0;
+    // 1 / H, the plastic modulus H = kn h / (1 - h) (infinite for h = 0,
+    // where the back force stays 0)
+    const double compliance = (1.0 - p.harden) / (p.kn * p.harden);
     out.force = r.fn;
     // the back force's energy alpha^2 / (2 H) is stored (kinematic
     // hardening gives it back on reversal); Fy |d dp| is dissipated
     out.energy = 0.5 * k.kn * elastic * elastic +
-                 (hardening > 0.0 ? 0.5 * st.alpha * st.alpha / hardening : 0.0);
+                 (p.harden > 0.0 ? 0.5 * st.alpha * st.alpha * compliance : 0.0);
     out.dissipated = p.fy * std::fabs(st.dp - dp_before);
     out.broken = r.ruptured;
   } else {
@@ -317,18 +357,19 @@ inline LawPart normal_part(const Laws &laws, const Springs &k, const Strength &s
   return out;
 }
 
-inline LawPart shear_part(const Laws &laws, const Springs &k, const Strength &s, double us,
-                          double fn, double *h)
+template <ShearLaw S, bool FLOW = true>
+MORTAR_INLINE LawPart shear_part_of(const Laws &laws, const Springs &k, const Strength &s, double us,
+                             double fn, InelasticState &h)
 {
   LawPart out;
-  if (laws.shear == ShearLaw::softening) {
+  const double compression = fn < 0.0 ? -fn : 0.0;
+  if (S == ShearLaw::softening) {
     const ShearSoftening p{k.ks, s.cohesion, s.friction, laws.gs};
-    ShearState st{h[SHEAR_A], h[SHEAR_B]};
+    ShearState st{h.shear_a, h.shear_b};
     const ShearState before = st;
-    const ShearResult r = softening_shear(p, us, fn, st);
-    h[SHEAR_A] = st.sp;
-    h[SHEAR_B] = st.kappa;
-    const double compression = fn < 0.0 ? -fn : 0.0;
+    const ShearResult r = softening_shear(p, us, fn, st, FLOW);
+    h.shear_a = st.sp;
+    h.shear_b = st.kappa;
     out.force = r.fs;
     out.energy = 0.5 * k.ks * (us - st.sp) * (us - st.sp);
     // friction on the whole plastic slip, the cohesion (linear in kappa)
@@ -337,15 +378,15 @@ inline LawPart shear_part(const Laws &laws, const Springs &k, const Strength &s,
                      0.5 * (softened_cohesion(p, before.kappa) + softened_cohesion(p, st.kappa)) *
                          (st.kappa - before.kappa);
     out.broken = r.broken;
-  } else if (laws.shear == ShearLaw::bond_slip) {
+  } else if (S == ShearLaw::bond_slip) {
     BondSlip p = laws.slip;
     p.ks = k.ks;
-    BondSlipState st{h[SHEAR_A], h[SHEAR_B]};
+    BondSlipState st{h.shear_a, h.shear_b};
     const double sp_before = st.sp;
-    out.force = bond_slip_shear(p, us, st);
-    h[SHEAR_A] = st.sp;
+    out.force = bond_slip_shear(p, us, st, FLOW);
+    h.shear_a = st.sp;
     // the largest slip matters once it passes s2 (the decay's damage)
-    h[SHEAR_B] = st.smax > p.s2 ? st.smax : 0.0;
+    h.shear_b = st.smax > p.s2 ? st.smax : 0.0;
     out.energy = 0.5 * k.ks * (us - st.sp) * (us - st.sp);
     // the force at the end of the step on the step's plastic slip: first
     // order in the slip increment (exact on the plateau and the residual)
@@ -353,34 +394,89 @@ inline LawPart shear_part(const Laws &laws, const Springs &k, const Strength &s,
   } else {
     out.force = -k.ks * us;
     out.energy = 0.5 * k.ks * us * us;
-    const double compression = fn < 0.0 ? -fn : 0.0;
     out.broken = std::fabs(out.force) > s.cohesion + s.friction * compression;
   }
   return out;
 }
 
-// One step of a bond whose type uses any inelastic law (the brittle parts
-// as in evaluate_at, and bit for bit the same when both parts are
-// brittle). `h` holds the kInelasticValues history values and advances;
-// `dissipated` receives this step's dissipation, including the energy the
-// bond still stored if it fails now (it is removed with the bond).
-template <bool DAMPED = true>
-inline Result evaluate_inelastic(const Kinematics &q, double fraction, State &state, double *h,
-                                 const Springs &k, const Strength &s, const Laws &laws,
-                                 double dt, double &dissipated)
+inline LawPart normal_part(const Laws &laws, const Springs &k, const Strength &s, double d,
+                           double r0, InelasticState &h)
+{
+  switch (laws.normal) {
+    case NormalLaw::softening: return normal_part_of<NormalLaw::softening>(laws, k, s, d, r0, h);
+    case NormalLaw::steel: return normal_part_of<NormalLaw::steel>(laws, k, s, d, r0, h);
+    default: return normal_part_of<NormalLaw::brittle>(laws, k, s, d, r0, h);
+  }
+}
+
+inline LawPart shear_part(const Laws &laws, const Springs &k, const Strength &s, double us,
+                          double fn, InelasticState &h)
+{
+  switch (laws.shear) {
+    case ShearLaw::softening: return shear_part_of<ShearLaw::softening>(laws, k, s, us, fn, h);
+    case ShearLaw::bond_slip: return shear_part_of<ShearLaw::bond_slip>(laws, k, s, us, fn, h);
+    default: return shear_part_of<ShearLaw::brittle>(laws, k, s, us, fn, h);
+  }
+}
+
+// One step of a bond under the laws N and S (the brittle parts as in
+// evaluate_at, and bit for bit the same when both parts are brittle). `h`
+// holds the kInelasticValues history values and advances; the result's
+// `dissipated` is this step's dissipation, including the energy the bond
+// still stored if it fails now (it is removed with the bond).
+template <bool DAMPED, NormalLaw N, ShearLaw S, bool FLOW = true>
+MORTAR_INLINE Result evaluate_laws(const Kinematics &q, double fraction, State &state,
+                                   InelasticState &h,
+                            const Springs &k, const Strength &s, const Laws &laws, double dt)
 {
   Result out;
   const Frame g = advance(q, fraction, state, dt);
-  const LawPart normal = normal_part(laws, k, s, g.stretch, state.r0, h);
-  const LawPart shear = shear_part(laws, k, s, state.us, normal.force, h);
+  const LawPart normal = normal_part_of<N, FLOW>(laws, k, s, g.stretch, state.r0, h);
+  const LawPart shear = shear_part_of<S, FLOW>(laws, k, s, state.us, normal.force, h);
   out.fn_elastic = normal.force;
   out.fs_elastic = shear.force;
   out.energy = normal.energy + shear.energy;
   out.failure = normal.broken ? Failure::tension : shear.broken ? Failure::shear : Failure::none;
   apply_forces<DAMPED>(g, k, out);
-  dissipated = normal.dissipated + shear.dissipated +
-               (out.failure != Failure::none ? out.energy : 0.0);
+  const bool fails = out.failure != Failure::none;
+  out.dissipated = normal.dissipated + shear.dissipated + (fails ? out.energy : 0.0);
   return out;
+}
+
+// Call f(NormalTag<N>(), ShearTag<S>()) with the laws chosen at run time,
+// so that code templated on the laws (evaluate_laws, the engines' passes)
+// is picked once per type or chunk, not per bond. With SLIP false the
+// bond-slip law is left out (for passes that do not instantiate it): its
+// types must not come here.
+template <NormalLaw N> using NormalTag = std::integral_constant<NormalLaw, N>;
+template <ShearLaw S> using ShearTag = std::integral_constant<ShearLaw, S>;
+
+template <bool SLIP = true, typename F>
+inline auto dispatch_laws(const Laws &laws, F f)
+    -> decltype(f(NormalTag<NormalLaw::brittle>(), ShearTag<ShearLaw::brittle>()))
+{
+  auto with_normal = [&](auto normal) {
+    if (laws.shear == ShearLaw::softening) return f(normal, ShearTag<ShearLaw::softening>());
+    if (SLIP && laws.shear == ShearLaw::bond_slip)
+      return f(normal, ShearTag<SLIP ? ShearLaw::bond_slip : ShearLaw::brittle>());
+    return f(normal, ShearTag<ShearLaw::brittle>());
+  };
+  if (laws.normal == NormalLaw::softening) return with_normal(NormalTag<NormalLaw::softening>());
+  if (laws.normal == NormalLaw::steel) return with_normal(NormalTag<NormalLaw::steel>());
+  return with_normal(NormalTag<NormalLaw::brittle>());
+}
+
+// One step of a bond with the laws chosen at run time (laws.normal, laws.shear).
+template <bool DAMPED = true>
+inline Result evaluate_inelastic(const Kinematics &q, double fraction, State &state,
+                                 InelasticState &h,
+                                 const Springs &k, const Strength &s, const Laws &laws,
+                                 double dt)
+{
+  return dispatch_laws(laws, [&](auto normal, auto shear) {
+    return evaluate_laws<DAMPED, decltype(normal)::value, decltype(shear)::value>(
+        q, fraction, state, h, k, s, laws, dt);
+  });
 }
 
 // The bond's elastic forces and energy in its present state under its
@@ -396,8 +492,8 @@ inline Result evaluate_static(double dx, double dy, double fraction, const State
   q.dx = dx;
   q.dy = dy;
   State copy = state;
-  double history[kInelasticValues] = {h[0], h[1], h[2], h[3]}, dissipated = 0.0;
-  return evaluate_inelastic<false>(q, fraction, copy, history, k, s, laws, 0.0, dissipated);
+  InelasticState history = load_inelastic(h);
+  return evaluate_inelastic<false>(q, fraction, copy, history, k, s, laws, 0.0);
 }
 
 }    // namespace mortar

@@ -27,6 +27,15 @@
 #include <cmath>
 #include <limits>
 
+// Force-inlined: the engines' force loops vectorise across bonds only when
+// the whole step of one bond is inlined into them (GCC's size heuristics
+// stop short of that for the inelastic laws).
+#if defined(__GNUC__)
+#define MORTAR_INLINE inline __attribute__((always_inline))
+#else
+#define MORTAR_INLINE inline
+#endif
+
 namespace mortar {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
@@ -68,6 +77,7 @@ struct Result {
   double fn = 0.0, fs = 0.0;   // normal and tangential force (with dashpots)
   double fn_elastic = 0.0, fs_elastic = 0.0;
   double energy = 0.0;         // elastic energy stored in the two springs
+  double dissipated = 0.0;     // by the inelastic laws this step (mortar_inelastic.h)
   Failure failure = Failure::none;
 };
 
@@ -135,7 +145,7 @@ struct Frame {
 // the relative tangential velocity at the contact point times dt, with the
 // bond direction and lever arms of the middle of the step (velocities at
 // the half step in velocity Verlet give the exact translational increment).
-inline Frame advance(const Kinematics &q, double fraction, State &state, double dt)
+MORTAR_INLINE Frame advance(const Kinematics &q, double fraction, State &state, double dt)
 {
   Frame g;
   const double r = std::sqrt(q.dx * q.dx + q.dy * q.dy);
@@ -173,7 +183,7 @@ inline Frame advance(const Kinematics &q, double fraction, State &state, double 
 // the law), with the dashpots added; a failed bond carries no force: selects
 // rather than an early return, so that the law stays branch-free.
 template <bool DAMPED>
-inline void apply_forces(const Frame &g, const Springs &k, Result &out)
+MORTAR_INLINE void apply_forces(const Frame &g, const Springs &k, Result &out)
 {
   out.fn = out.fn_elastic;
   out.fs = out.fs_elastic;

@@ -23,9 +23,11 @@ void FixMortarHistory::Store::clear()
   rows.clear();
   slot.clear();
   for (std::vector<double> *v :
-       {&r0, &us, &fraction, &kn, &ks, &cn, &cs, &tension, &cohesion, &friction, &inelastic})
+       {&r0, &us, &fraction, &kn, &ks, &cn, &cs, &tension, &cohesion, &friction})
     v->clear();
+  for (std::vector<double> &h : inelastic) h.clear();
   chunk_inelastic.clear();
+  chunk_type.clear();
 }
 
 void FixMortarHistory::Store::add(int i, int j, int type, int m, const double *b,
@@ -43,7 +45,7 @@ void FixMortarHistory::Store::add(int i, int j, int type, int m, const double *b
   tension.push_back(s.tension);
   cohesion.push_back(s.cohesion);
   friction.push_back(s.friction);
-  inelastic.insert(inelastic.end(), b + INELASTIC, b + NSLOT);
+  for (int k = 0; k < mortar::kInelasticValues; k++) inelastic[k].push_back(b[INELASTIC + k]);
 }
 
 FixMortarHistory::FixMortarHistory(LAMMPS *lmp, int narg, char **arg) :
@@ -107,9 +109,7 @@ void FixMortarHistory::write_back()
     if (store.slot[k] < 0) continue;
     double *b = bonds[store.rows[3 * k]] + store.slot[k] * NSLOT;
     b[US] = store.us[k];
-    std::copy(&store.inelastic[k * mortar::kInelasticValues],
-              &store.inelastic[k * mortar::kInelasticValues] + mortar::kInelasticValues,
-              b + INELASTIC);
+    for (int v = 0; v < mortar::kInelasticValues; v++) b[INELASTIC + v] = store.inelastic[v][k];
   }
   store.advanced = false;
 }

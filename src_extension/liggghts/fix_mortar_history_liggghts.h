@@ -45,8 +45,9 @@ class FixMortarHistory : public LAMMPS_NS::Fix {
     std::vector<int> rows;    // owner, partner (closest image), type; 3 per bond
     std::vector<int> slot;    // the owner's slot, -1 once broken
     std::vector<double> r0, us, fraction, kn, ks, cn, cs, tension, cohesion, friction;
-    std::vector<double> inelastic;        // mortar::kInelasticValues per bond
+    std::vector<double> inelastic[mortar::kInelasticValues];    // one array per value
     std::vector<char> chunk_inelastic;    // per chunk: a bond of an inelastic type
+    std::vector<int> chunk_type;          // per chunk: its one bond type, or 0
     bigint ncalls = -1;
     bool valid = false, advanced = false;
     int size() const { return static_cast<int>(slot.size()); }

@@ -661,10 +661,20 @@ void FixMortar::build_store()
     }
   // chunks with a bond of an inelastic type take the laws' scalar path
   const int nbond = h->store.size();
-  h->store.chunk_inelastic.assign((nbond + mortar::kChunkSize - 1) / mortar::kChunkSize, 0);
-  for (int k = 0; k < nbond; k++)
-    if (coeff[h->store.rows[3 * k + 2]].laws.inelastic())
-      h->store.chunk_inelastic[k / mortar::kChunkSize] = 1;
+  const int nchunks = (nbond + mortar::kChunkSize - 1) / mortar::kChunkSize;
+  h->store.chunk_inelastic.assign(nchunks, 0);
+  h->store.chunk_type.assign(nchunks, 0);
+  for (int chunk = 0; chunk < nchunks; chunk++) {
+    const int start = chunk * mortar::kChunkSize;
+    const int end = std::min(nbond, start + mortar::kChunkSize);
+    int common = h->store.rows[3 * start + 2];
+    for (int k = start; k < end; k++) {
+      const int type = h->store.rows[3 * k + 2];
+      if (type != common) common = 0;
+      if (coeff[type].laws.inelastic()) h->store.chunk_inelastic[chunk] = 1;
+    }
+    h->store.chunk_type[chunk] = common;
+  }
   h->store.ncalls = neighbor->ncalls;
   h->store.valid = true;
   h->store.advanced = false;
@@ -690,6 +700,7 @@ template <bool DAMPED> void FixMortar::eval_bonds(double dt, int vflag)
   // the inelastic pass reads strengths and laws by type
   std::vector<mortar::Strength> strength_type(nbondtypes + 1);
   std::vector<mortar::Laws> laws_type(nbondtypes + 1);
+  const std::vector<double> zero_type(nbondtypes + 1, 0.0);    // springs are per bond here
   for (int t = 1; t <= nbondtypes; t++) {
     strength_type[t] = coeff[t].strength;
     laws_type[t] = coeff[t].laws;
@@ -713,12 +724,16 @@ template <bool DAMPED> void FixMortar::eval_bonds(double dt, int vflag)
     const bool inelastic = h->store.chunk_inelastic[start / mortar::kChunkSize] != 0;
     int flags;
     if (inelastic) {
-      in.inelastic = &h->store.inelastic[start * mortar::kInelasticValues];
+      for (int k = 0; k < mortar::kInelasticValues; k++)
+        in.inelastic[k] = &h->store.inelastic[k][start];
       in.laws_type = laws_type.data();
       in.strength_type = strength_type.data();
-      flags = mortar::inelastic_pass<DAMPED>(in, count, out);
+      in.kn_type = in.ks_type = zero_type.data();
+      flags = mortar::laws_pass<DAMPED, true>(in, count, h->store.chunk_type[start / mortar::kChunkSize],
+                                              out);
       in.strength_type = no_strength;
-      h->dissipated += out.dissipated;
+      in.kn_type = in.ks_type = no_types;
+      h->dissipated += out.dissipated_sum(count);
     } else {
       flags = mortar::law_pass<DAMPED, true, true, false>(in, count, 0, out);
     }

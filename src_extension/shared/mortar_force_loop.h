@@ -43,7 +43,16 @@ struct LawChunk {
   alignas(64) double fx[size], fy[size], ti[size], tj[size];
   alignas(64) double fn_el[size], fs_el[size], energy[size];
   alignas(64) int failure[size];
-  double dissipated;    // by the chunk's bonds this step (inelastic_pass only)
+  alignas(64) double dissipated[size];    // by each bond this step (the passes of the laws)
+  alignas(64) int flags[size];            // Flags of each bond (the passes of the laws)
+  // The chunk's dissipation, summed in bond order (the same whatever the
+  // vector width).
+  double dissipated_sum(int count) const
+  {
+    double sum = 0.0;
+    for (int c = 0; c < count; c++) sum += dissipated[c];
+    return sum;
+  }
 };
 
 // What the law reads for a chunk: LAMMPS's flat per-atom arrays, the bond
@@ -57,9 +66,9 @@ struct LawInput {
   const double *kn_type, *ks_type;
   const Strength *strength_type;
   double dt;
-  // for inelastic_pass: the chunk's history values (kInelasticValues per
-  // bond, advanced in place) and the laws per type
-  double *inelastic;
+  // for the passes of the laws: the chunk's history values (one array per
+  // value of InelasticValue, advanced in place) and the laws per type
+  double *inelastic[kInelasticValues];
   const Laws *laws_type;
 };
 
@@ -133,55 +142,144 @@ MORTAR_LAW_PASS_TARGETS int law_pass(const LawInput &in, int count, int uniform_
   return flags;
 }
 
-// The law for `count` bonds of which some have a type with an inelastic
-// law (mortar_inelastic.h): one bond after the other, each by its type's
-// laws (brittle types as the vectorised pass gives them). Springs per bond
-// when the adapter keeps them (kn_bond non-null), otherwise per type;
-// dashpots per bond with DAMPED. out.dissipated gets the chunk's sum.
+// One bond of a chunk under the laws N, S (the lane of law_pass_laws and
+// the step of inelastic_pass). A setup (dt = 0) recomputes the forces of a
+// step already taken: the plastic laws then give their trial forces and the
+// history is not committed (COMMIT false), so that a restart's setup has
+// the forces of the step it continues, bit for bit (a return mapping of a
+// state already on the capacity can flow by round-off); only the energy of
+// a bond that fails counts. (A
+// template argument: a run-time test of dt in the lane stops GCC 12 from
+// vectorising the loop.)
+template <bool DAMPED, NormalLaw N, ShearLaw S, bool COMMIT = true>
+MORTAR_INLINE int evaluate_lane_laws(LawChunk &out, int c, bool active, double dx, double dy,
+                              double dvx, double dvy, double wi, double wj, double fraction,
+                              double r0, double &us, double kn, double ks, double cn, double cs,
+                              const Strength &strength, const Laws &laws, double &h0, double &h1,
+                              double &h2, double &h3, double dt)
+{
+  // each history value read once (a second read after the stores to `out`
+  // would be a second access of the element, which stops the vectoriser)
+  const double us0 = us;
+  const InelasticState h_in{h0, h1, h2, h3};
+  const mortar::Kinematics q{dx, dy, dvx, dvy, wi, wj};
+  const mortar::Springs k{kn, ks, cn, cs};
+  mortar::State s{r0, us0};
+  InelasticState h = h_in;
+  const mortar::Result r =
+      evaluate_laws<DAMPED, N, S, COMMIT>(q, fraction, s, h, k, strength, laws, dt);
+  const bool fails = active && r.failure != mortar::Failure::none;
+  const bool commit = COMMIT && active;
+  us = active ? s.us : us0;
+  // only the values the laws use are written (compile-time choices: a
+  // store of an unchanged value also stops the vectoriser)
+  if (N != NormalLaw::brittle) h0 = commit ? h.normal_a : h_in.normal_a;
+  if (N == NormalLaw::steel) h1 = commit ? h.normal_b : h_in.normal_b;
+  if (S != ShearLaw::brittle) {
+    h2 = commit ? h.shear_a : h_in.shear_a;
+    h3 = commit ? h.shear_b : h_in.shear_b;
+  }
+  out.fx[c] = active ? r.fx : 0.0;
+  out.fy[c] = active ? r.fy : 0.0;
+  out.ti[c] = active ? r.ti : 0.0;
+  out.tj[c] = active ? r.tj : 0.0;
+  out.fn_el[c] = r.fn_elastic;
+  out.fs_el[c] = r.fs_elastic;
+  out.failure[c] = fails ? static_cast<int>(r.failure) : 0;
+  out.energy[c] = active ? r.energy : 0.0;
+  out.dissipated[c] = commit ? r.dissipated : (fails ? r.energy : 0.0);
+  const bool finite = std::fabs(r.fn + r.fs) <= std::numeric_limits<double>::max();
+  return (fails ? LawChunk::broken : 0) | (active && !finite ? LawChunk::nonfinite : 0);
+}
+
+// The laws for `count` bonds of mixed types, one bond after the other, each
+// by its type's laws (brittle types as the vectorised pass gives them), and
+// for the bond-slip law (its rising branch needs pow, which does not
+// vectorise). Springs per bond when the adapter keeps them (kn_bond
+// non-null), otherwise per type; dashpots per bond with DAMPED.
 template <bool DAMPED>
 int inelastic_pass(const LawInput &in, int count, LawChunk &out)
 {
   int flags = 0;
-  out.dissipated = 0.0;
   for (int c = 0; c < count; c++) {
     const int i3 = 3 * in.rows[3 * c], j3 = 3 * in.rows[3 * c + 1], type = in.rows[3 * c + 2];
-    if (type <= 0) {
-      out.fx[c] = out.fy[c] = out.ti[c] = out.tj[c] = out.energy[c] = 0.0;
-      out.fn_el[c] = out.fs_el[c] = 0.0;
-      out.failure[c] = 0;
-      continue;
-    }
-    const Kinematics q{in.x[j3] - in.x[i3], in.x[j3 + 1] - in.x[i3 + 1], in.v[j3] - in.v[i3],
-                       in.v[j3 + 1] - in.v[i3 + 1], in.omega[i3 + 2], in.omega[j3 + 2]};
-    const Springs k{in.kn_bond ? in.kn_bond[c] : in.kn_type[type],
-                    in.kn_bond ? in.ks_bond[c] : in.ks_type[type], DAMPED ? in.cn_bond[c] : 0.0,
-                    DAMPED ? in.cs_bond[c] : 0.0};
-    State state{in.r0[c], in.us[c]};
-    // A setup (dt = 0) recomputes the forces of a step already taken: the
-    // laws act on a copy of the history, so that a restart's setup cannot
-    // add round-off flow that the uninterrupted run would not have.
-    double *h = in.inelastic + c * kInelasticValues, copy[kInelasticValues];
-    if (in.dt == 0.0) h = std::copy(h, h + kInelasticValues, copy) - kInelasticValues;
-    double dissipated = 0.0;
-    const Result r = evaluate_inelastic<DAMPED>(q, in.fraction[c], state, h, k,
-                                                in.strength_type[type], in.laws_type[type], in.dt,
-                                                dissipated);
-    if (in.dt == 0.0) dissipated = r.failure != Failure::none ? r.energy : 0.0;
-    in.us[c] = state.us;
-    out.fx[c] = r.fx;
-    out.fy[c] = r.fy;
-    out.ti[c] = r.ti;
-    out.tj[c] = r.tj;
-    out.fn_el[c] = r.fn_elastic;
-    out.fs_el[c] = r.fs_elastic;
-    out.energy[c] = r.energy;
-    out.failure[c] = static_cast<int>(r.failure);
-    out.dissipated += dissipated;
-    if (r.failure != Failure::none) flags |= LawChunk::broken;
-    if (!(std::fabs(r.fn + r.fs) <= std::numeric_limits<double>::max()))
-      flags |= LawChunk::nonfinite;
+    const bool active = type > 0;
+    const int t = active ? type : 0;
+    const double kn = in.kn_bond ? in.kn_bond[c] : in.kn_type[t];
+    const double ks = in.kn_bond ? in.ks_bond[c] : in.ks_type[t];
+    const Laws &laws = in.laws_type[t];
+    auto lane = [&](auto normal, auto shear) {
+      constexpr NormalLaw n = decltype(normal)::value;
+      constexpr ShearLaw s = decltype(shear)::value;
+      auto step = in.dt != 0.0 ? evaluate_lane_laws<DAMPED, n, s, true>
+                               : evaluate_lane_laws<DAMPED, n, s, false>;
+      return step(
+          out, c, active, in.x[j3] - in.x[i3], in.x[j3 + 1] - in.x[i3 + 1], in.v[j3] - in.v[i3],
+          in.v[j3 + 1] - in.v[i3 + 1], in.omega[i3 + 2], in.omega[j3 + 2], in.fraction[c],
+          in.r0[c], in.us[c], kn, ks, DAMPED ? in.cn_bond[c] : 0.0, DAMPED ? in.cs_bond[c] : 0.0,
+          in.strength_type[t], laws, in.inelastic[0][c], in.inelastic[1][c], in.inelastic[2][c],
+          in.inelastic[3][c], in.dt);
+    };
+    flags |= dispatch_laws(laws, lane);
   }
   return flags;
+}
+
+// The laws N, S for `count` bonds of one type, vectorised across bonds as
+// law_pass is (springs per bond with PERBOND).
+template <bool DAMPED, bool PERBOND, NormalLaw N, ShearLaw S>
+MORTAR_LAW_PASS_TARGETS int law_pass_laws(const LawInput &in, int count, int type,
+                                          LawChunk &out)
+{
+  const double *__restrict x = in.x;
+  const double *__restrict v = in.v;
+  const double *__restrict omega = in.omega;
+  const int *__restrict rows = in.rows;
+  double *__restrict us = in.us;
+  const double *__restrict r0 = in.r0;
+  const double *__restrict fraction = in.fraction;
+  const double *__restrict kn_bond = in.kn_bond, *__restrict ks_bond = in.ks_bond;
+  const double *__restrict cn_bond = in.cn_bond, *__restrict cs_bond = in.cs_bond;
+  double *__restrict h0 = in.inelastic[0], *__restrict h1 = in.inelastic[1];
+  double *__restrict h2 = in.inelastic[2], *__restrict h3 = in.inelastic[3];
+  const Strength strength = in.strength_type[type];
+  const Laws laws = in.laws_type[type];
+  const double kn = in.kn_type[type], ks = in.ks_type[type];
+  const double dt = in.dt;
+  int *__restrict lane_flags = out.flags;
+  if (dt == 0.0) return inelastic_pass<DAMPED>(in, count, out);    // a setup
+
+  // the flags go through an array: GCC 12 does not vectorise this loop
+  // with an `omp simd reduction` (the privatised reduction array defeats
+  // its analysis of the lane index)
+#pragma omp simd
+  for (int c = 0; c < count; c++) {
+    const int i3 = 3 * rows[3 * c], j3 = 3 * rows[3 * c + 1];
+    lane_flags[c] = evaluate_lane_laws<DAMPED, N, S>(
+        out, c, rows[3 * c + 2] > 0, x[j3] - x[i3], x[j3 + 1] - x[i3 + 1], v[j3] - v[i3],
+        v[j3 + 1] - v[i3 + 1], omega[i3 + 2], omega[j3 + 2], fraction[c], r0[c], us[c],
+        PERBOND ? kn_bond[c] : kn, PERBOND ? ks_bond[c] : ks, DAMPED ? cn_bond[c] : 0.0,
+        DAMPED ? cs_bond[c] : 0.0, strength, laws, h0[c], h1[c], h2[c], h3[c], dt);
+  }
+  int flags = 0;
+  for (int c = 0; c < count; c++) flags |= lane_flags[c];
+  return flags;
+}
+
+// The passes of one chunk whose bonds include a type with an inelastic law:
+// vectorised when the chunk has one type (uniform_type > 0) whose laws
+// vectorise, otherwise bond by bond.
+template <bool DAMPED, bool PERBOND>
+int laws_pass(const LawInput &in, int count, int uniform_type, LawChunk &out)
+{
+  if (uniform_type > 0 && in.laws_type[uniform_type].shear != ShearLaw::bond_slip) {
+    auto pass = [&](auto normal, auto shear) {
+      return law_pass_laws<DAMPED, PERBOND, decltype(normal)::value, decltype(shear)::value>(
+          in, count, uniform_type, out);
+    };
+    return dispatch_laws<false>(in.laws_type[uniform_type], pass);
+  }
+  return inelastic_pass<DAMPED>(in, count, out);
 }
 
 // Energy a brittle bond held when it broke, from its elastic forces (what

@@ -194,7 +194,7 @@ def test_write_data_read_data_round_trip(patch, wd):
                   files=patch["files"])
     text = mt.without_zero_masses((wd / "p2.data").read_text())
     (wd / "p2.data").write_text(text)
-    counters = re.search(r"\nMortarHistory\n\ncounters (\d+) (\d+)\n", text)
+    counters = re.search(r"\nMortarHistory\n\ncounters (\d+) (\d+)(?: \S+)?\n", text)
     assert counters and int(counters[1]) + int(counters[2]) == patch["broken"]
     deck = (mt.header() +
             f"region          box block -3 {NX + 3} -3 {NY + 3} -0.5 0.5\n"

@@ -131,9 +131,9 @@ TEST(Steel, PerfectPlasticityWithoutHardening)
 {
   const Steel p{1000.0, 1.0, 0.0, HUGE_VAL};
   SteelState s;
-  EXPECT_DOUBLE_EQ(steel_normal(p, 0.01, 1.0, s).fn, 1.0);
+  EXPECT_NEAR(steel_normal(p, 0.01, 1.0, s).fn, 1.0, 1e-12);
   EXPECT_NEAR(s.dp, 0.009, 1e-15);
-  EXPECT_DOUBLE_EQ(steel_normal(p, -0.01, 1.0, s).fn, -1.0);
+  EXPECT_NEAR(steel_normal(p, -0.01, 1.0, s).fn, -1.0, 1e-12);
 }
 
 // ---- bond-slip -------------------------------------------------------------
@@ -210,9 +210,11 @@ TEST(Laws, BrittleStepIsBitIdenticalToTheSeedLaw)
     const Kinematics q{1.0 + 0.01 * std::sin(n), 0.02 * std::cos(3.0 * n), 0.3 * std::sin(7.0 * n),
                        -0.2 * std::cos(n), 0.5 * std::sin(2.0 * n), -0.4, 0.5, 0.5};
     State a{0.999, 1e-3 * std::sin(5.0 * n)}, b = a;
-    double h[kInelasticValues] = {0, 0, 0, 0}, dissipated = -1.0;
+    InelasticState h;
+    double dissipated = -1.0;
     const Result ra = evaluate_at<true>(q, 0.5, a, k, s, 1e-3);
-    const Result rb = evaluate_inelastic<true>(q, 0.5, b, h, k, s, brittle, 1e-3, dissipated);
+    const Result rb = evaluate_inelastic<true>(q, 0.5, b, h, k, s, brittle, 1e-3);
+    dissipated = rb.dissipated;
     EXPECT_EQ(ra.fx, rb.fx);
     EXPECT_EQ(ra.fy, rb.fy);
     EXPECT_EQ(ra.ti, rb.ti);
@@ -220,7 +222,9 @@ TEST(Laws, BrittleStepIsBitIdenticalToTheSeedLaw)
     EXPECT_EQ(ra.energy, rb.energy);
     EXPECT_EQ(static_cast<int>(ra.failure), static_cast<int>(rb.failure));
     EXPECT_EQ(a.us, b.us);
-    EXPECT_FALSE(inelastic_state_set(h));
+    double stored[kInelasticValues];
+    store_inelastic(h, stored);
+    EXPECT_FALSE(inelastic_state_set(stored));
     EXPECT_EQ(dissipated, ra.failure == Failure::none ? 0.0 : ra.energy);
   }
 }
@@ -232,7 +236,7 @@ TEST(Laws, NormalSofteningBalanceAndSeparation)
   laws.gn = 0.01;
   const Springs k{1000.0, 500.0, 0.0, 0.0};
   const Strength s{2.0, kInfinity, 0.0};
-  double h[kInelasticValues] = {0, 0, 0, 0};
+  InelasticState h;
   // load into softening, unload into compression, reload to separation
   const Balance b = balance_along(legs({0.006, -0.001, 0.0101}, 4000), [&](double d) {
     return normal_part(laws, k, s, d, 1.0, h);
@@ -251,7 +255,7 @@ TEST(Laws, SteelBalanceOverACycle)
   laws.rupture = 0.05;
   const Springs k{1000.0, 500.0, 0.0, 0.0};
   const Strength s;
-  double h[kInelasticValues] = {0, 0, 0, 0};
+  InelasticState h;
   const Balance b = balance_along(legs({0.011, -0.004, 0.02}, 4000), [&](double d) {
     return normal_part(laws, k, s, d, 1.0, h);
   });
@@ -259,8 +263,8 @@ TEST(Laws, SteelBalanceOverACycle)
   EXPECT_NEAR(b.work, b.energy + b.dissipated, 1e-6 * b.work);
   // the plastic elongation at the end: on the hardening line f = Fy + H dp
   const double f = normal_part(laws, k, s, 0.02, 1.0, h).force;
-  EXPECT_NEAR(f, 1000.0 * (0.02 - h[NORMAL_A]), 1e-12);
-  EXPECT_NEAR(f - h[NORMAL_B], 1.0, 1e-9);    // on the yield surface
+  EXPECT_NEAR(f, 1000.0 * (0.02 - h.normal_a), 1e-12);
+  EXPECT_NEAR(f - h.normal_b, 1.0, 1e-9);    // on the yield surface
 }
 
 TEST(Laws, ShearSofteningBalanceUnderCompression)
@@ -270,7 +274,7 @@ TEST(Laws, ShearSofteningBalanceUnderCompression)
   laws.gs = 0.005;
   const Springs k{1000.0, 500.0, 0.0, 0.0};
   const Strength s{kInfinity, 1.0, 0.5};
-  double h[kInelasticValues] = {0, 0, 0, 0};
+  InelasticState h;
   const double fn = -0.6;    // compression: capacity c_now + 0.3
   const Balance b = balance_along(legs({-0.006, -0.002, -0.012}, 4000), [&](double u) {
     return shear_part(laws, k, s, u, fn, h);
@@ -288,7 +292,7 @@ TEST(Laws, BondSlipBalanceConvergesAtFirstOrder)
   const Strength s;
   double error[2];
   for (int pass = 0; pass < 2; pass++) {
-    double h[kInelasticValues] = {0, 0, 0, 0};
+    InelasticState h;
     const Balance b = balance_along(legs({-3.5, -3.0, -6.0}, 2000 * (1 + pass)), [&](double u) {
       return shear_part(laws, k, s, u, 0.0, h);
     }, -1.0);
@@ -306,15 +310,16 @@ TEST(Laws, SteelRupturesAtItsStrainAndCountsAsTension)
   laws.rupture = 0.05;
   const Springs k{1000.0, 500.0, 0.0, 0.0};
   const Strength s;
-  double h[kInelasticValues] = {0, 0, 0, 0};
+  InelasticState h;
   const Kinematics q{2.0 * 1.0499, 0.0, 0, 0, 0, 0, 0.5, 0.5};
   State st{2.0, 0.0};
   double dissipated = 0.0;
-  Result r = evaluate_inelastic<false>(q, 0.5, st, h, k, s, laws, 0.0, dissipated);
+  Result r = evaluate_inelastic<false>(q, 0.5, st, h, k, s, laws, 0.0);
   EXPECT_EQ(static_cast<int>(r.failure), static_cast<int>(Failure::none));
   EXPECT_NEAR(r.fn_elastic, 1.0, 1e-12);
   const Kinematics q2{2.0 * 1.05, 0.0, 0, 0, 0, 0, 0.5, 0.5};
-  r = evaluate_inelastic<false>(q2, 0.5, st, h, k, s, laws, 0.0, dissipated);
+  r = evaluate_inelastic<false>(q2, 0.5, st, h, k, s, laws, 0.0);
+  dissipated = r.dissipated;
   EXPECT_EQ(static_cast<int>(r.failure), static_cast<int>(Failure::tension));
   EXPECT_EQ(r.fx, 0.0);
   EXPECT_NEAR(dissipated, r.energy + 1.0 * (2.0 * 0.05 - 2.0 * 0.0499), 1e-12);

@@ -119,6 +119,21 @@ VARIANTS = {
                          "fix             m all mortar dtcheck off\n", 2, TWO_TYPES),
 }
 
+# The inelastic laws (issue 11): each on its own, strengths and yield never
+# reached (the bond count stays fixed, the laws' elastic branch runs for
+# every bond: their scalar path is what they cost), undamped, kn/ks.
+INELASTIC = {
+    "mortar_softening": "tension 10 gn 10",
+    "mortar_shear_softening": "cohesion 10 friction 0.5 gs 10",
+    "mortar_softening_both": "tension 10 gn 10 cohesion 10 friction 0.5 gs 10",
+    "mortar_steel": "yield 10 harden 0.05",
+    "mortar_bondslip": "bondslip 10 s1 0.1 s2 0.2 s3 0.5",
+}
+for _name, _laws in INELASTIC.items():
+    VARIANTS[_name] = ("bond_style      mortar\n"
+                       f"bond_coeff      * kn {KN} ks {KS} {_laws} damp 0\n",
+                       "fix             m all mortar dtcheck off\n", 1, ONE_TYPE)
+
 
 def deck(style: str, nx: int, nyc: int, steps: int, warmup: int, temp: float = 1e-3,
          seed: int = 84923) -> str:
