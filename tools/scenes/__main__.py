@@ -24,8 +24,11 @@ def _overrides(items):
 
 def cmd_build(args):
     t = time.time()
+    tol = builder.DEFAULT_TOL if args.tol is None else args.tol
+    if args.range is not None:
+        tol = builder.tol_for_range(args.range)
     a = builder.build(args.scene, small=args.small, seed=args.seed, psd=args.psd,
-                      packing=args.packing, tol=args.tol, overrides=_overrides(args.set),
+                      packing=args.packing, tol=tol, overrides=_overrides(args.set),
                       verbose=args.verbose)
     stem = args.name or (args.scene + (".small" if args.small else ""))
     cmdline = "python3 -m scenes build " + " ".join(sys.argv[2:])
@@ -75,8 +78,13 @@ def main(argv=None):
     b.add_argument("--psd", help="grading: mono:D | uniform:DMIN,DMAX | fuller:DMIN,DMAX[,Q] | "
                                  "sieve:D1=P1,D2=P2,... (metres, mass passing)")
     b.add_argument("--packing", choices=["random", "hex"], default="random")
-    b.add_argument("--tol", type=float, default=0.1,
-                   help="bond when gap <= tol x (Ri + Rj) (random packings)")
+    rng = b.add_mutually_exclusive_group()
+    rng.add_argument("--tol", type=float, default=None,
+                     help="bond when gap <= tol x (Ri + Rj) (random packings; default "
+                          f"{builder.DEFAULT_TOL})")
+    rng.add_argument("--range", type=float, default=None, metavar="R",
+                     help="interaction range: bond when the centre distance is <= R x (Ri + Rj), "
+                          "i.e. --tol R-1 (default 1.1; see docs/mechanism.md)")
     b.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="geometry parameter (metres), e.g. --set W=0.15; see scenes.DEFAULTS")
     b.add_argument("-o", "--out", default=".", help="output directory")

@@ -42,7 +42,20 @@ class Assembly:
     notes: str = ""
 
 
+DEFAULT_TOL = 0.1
+
+
+def tol_for_range(range_: float) -> float:
+    """The bond tolerance of an interaction range: a pair is bonded when its
+    centre distance is at most range_ x (Ri + Rj), i.e. gap <= (range_ - 1) x
+    (Ri + Rj) (Scholtes & Donze 2013; Yade's CPM concrete uses 1.5)."""
+    if not range_ >= 1.0:
+        raise ValueError(f"interaction range must be >= 1 (contact distance), not {range_!r}")
+    return float(range_) - 1.0
+
+
 def find_bonds(x, r, tol):
+    """Pairs (i < j, sorted) whose gap is at most tol x (Ri + Rj), and their gaps."""
     tree = cKDTree(x)
     p = tree.query_pairs(2 * float(r.max()) * (1 + tol), output_type="ndarray")
     if len(p) == 0:
@@ -152,6 +165,11 @@ def build(name, small=False, seed=1, psd=None, packing="random", tol=0.1, overri
     v = dict(sd.vars)
     v.update(dmin=st["dmin"], dmax=st["dmax"], dmean=st["dmean"], phi=st["phi_region"],
              natoms=st["atoms"], nbonds=st["bonds"], xlo=xlo, xhi=xhi, ylo=ylo, yhi=yhi)
+    if packing == "random" and abs(tol - DEFAULT_TOL) > 1e-12:
+        # interaction range (only when not the default, so that the shipped
+        # includes stay what the builder writes): inputs/materials/scene.in
+        # widens the ghost cutoff for the longer bonds
+        v["range"] = 1.0 + float(tol)
     return Assembly(name, x, r, atype, block, bonds, box, st, v, sd.notes)
 
 
