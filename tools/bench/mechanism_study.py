@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import re
 import sys
@@ -212,17 +213,18 @@ def run_case(case: Case, args: argparse.Namespace, coef: dict[str, float]) -> Re
 
 def markdown(results: list[Result], args: argparse.Namespace, coef: dict[str, float]) -> str:
     crs = args.cr or [coef["cr_c"]]
-    head = ["| range R | scatter | seed | concrete bonds | z | E (GPa) | ft (MPa) | "
-            "strain at ft (1e-3) |"
+    head = ["| range R | scatter | seed | concrete bonds | z | E tension / compression (GPa) | "
+            "ft (MPa) | strain at ft (1e-3) |"
             + "".join(f" fc (MPa) cr {cr:g} | fc/ft | strain at fc (1e-3) | shear share at peak / end |"
                       for cr in crs),
             "|" + "---|" * (8 + 4 * len(crs))]
     rows = []
     for r in results:
         c, t = r.case, r.tension
-        E = 0.5 * (t["E"] + r.compression[f"{crs[0]:g}"]["E"])
+        Ec = r.compression[f"{crs[0]:g}"]["E"]
         row = (f"| {c['range_']:g} | {c['scatter']} | {c['seed']} | {r.bonds} | "
-               f"{r.coordination:.2f} | {E / 1e9:.1f} | {t['peak_Pa'] / 1e6:.2f} | "
+               f"{r.coordination:.2f} | {t['E'] / 1e9:.1f} / {Ec / 1e9:.1f} | "
+               f"{t['peak_Pa'] / 1e6:.2f} | "
                f"{t['strain_at_peak'] * 1e3:.3f} |")
         for cr in crs:
             m = r.compression[f"{cr:g}"]
@@ -231,11 +233,47 @@ def markdown(results: list[Result], args: argparse.Namespace, coef: dict[str, fl
             row += (f" {m['peak_Pa'] / 1e6:.2f} | {m['fc_over_ft']:.2f} | "
                     f"{m['strain_at_peak'] * 1e3:.3f} | {100 * sp:.0f} % / {100 * se:.0f} % |")
         rows.append(row)
-    note = (f"\n{'default' if args.default else 'small'} specimen, {args.np} MPI rank(s), rate "
+    note = summary(results, crs) + (f"\n{'default' if args.default else 'small'} specimen, {args.np} MPI rank(s), rate "
             f"{args.rate:g} /s, calibrated concrete (vp_c {coef['vp_c']:g}, vs_c {coef['vs_c']:g}, "
-            f"kt_c {coef['kt_c']:g}, mu_c {coef['mu_c']:g}); E = mean of the tension and "
-            "compression affine fits; shear share = bonds broken in shear / all broken bonds.\n")
+            f"kt_c {coef['kt_c']:g}, mu_c {coef['mu_c']:g}); E = affine fit of the elastic "
+            "snapshots (tools/calibrate), in tension and in compression (cr as the first "
+            "fc column: the contacts of touching discs add to the bonds in compression), E in the "
+            "means = their mean; shear share = bonds broken in shear / all broken bonds.\n")
     return "\n".join(head + rows) + "\n" + note
+
+
+def summary(results: list[Result], crs: list[float]) -> str:
+    """Means over the packing seeds of each (range, scatter): E, ft, fc/ft at
+    each cohesion ratio, the strain at fc, and the response of fc to the
+    cohesion d ln fc / d ln cr between the first two ratios."""
+    groups: dict[tuple, list[Result]] = {}
+    for r in results:
+        groups.setdefault((r.case["range_"], r.case["scatter"]), []).append(r)
+    head = ("\nMeans over the seeds (min-max in brackets):\n\n| range R | scatter | seeds | "
+            "E (GPa) | ft (MPa) |" + "".join(f" fc/ft cr {cr:g} |" for cr in crs)
+            + f" strain at fc cr {crs[0]:g} (1e-3) |"
+            + (f" d ln fc / d ln cr ({crs[0]:g} vs {crs[1]:g}) |" if len(crs) > 1 else "")
+            + "\n|" + "---|" * (6 + len(crs) + (len(crs) > 1)) + "\n")
+
+    def fmt(v: list[float], f: str = ".2f") -> str:
+        return (f"{np.mean(v):{f}}" if len(v) == 1
+                else f"{np.mean(v):{f}} ({min(v):{f}}-{max(v):{f}})")
+
+    rows = []
+    for (R, sc), rs in groups.items():
+        E = [0.5 * (r.tension["E"] + r.compression[f"{crs[0]:g}"]["E"]) / 1e9 for r in rs]  # mean
+        row = (f"| {R:g} | {sc} | {len(rs)} | {fmt(E, '.1f')} | "
+               f"{fmt([r.tension['peak_Pa'] / 1e6 for r in rs])} |")
+        for cr in crs:
+            row += f" {fmt([r.compression[f'{cr:g}']['fc_over_ft'] for r in rs], '.1f')} |"
+        row += f" {fmt([r.compression[f'{crs[0]:g}']['strain_at_peak'] * 1e3 for r in rs])} |"
+        if len(crs) > 1:
+            el = [math.log(r.compression[f"{crs[0]:g}"]["peak_Pa"]
+                           / r.compression[f"{crs[1]:g}"]["peak_Pa"]) / math.log(crs[0] / crs[1])
+                  for r in rs]
+            row += f" {fmt(el)} |"
+        rows.append(row)
+    return head + "\n".join(rows) + "\n"
 
 
 def parse_args(argv: list[str] | None) -> argparse.Namespace:
@@ -254,6 +292,8 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     p.add_argument("--scatter-range", type=float, nargs="+", default=[1.1],
                    help="ranges at which the scatters are run")
     p.add_argument("--types", type=int, default=8, help="bond types of a scatter")
+    p.add_argument("--fresh", action="store_true",
+                   help="do not merge the results already in OUT/results.json")
     p.add_argument("--cr", type=float, nargs="*", default=None,
                    help="cohesion ratios c/Ft of the compression runs (default: the calibrated "
                         "value and 3)")
@@ -264,6 +304,25 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     return a
 
 
+def previous_results(path: Path, args: argparse.Namespace, cases: list[Case]) -> list[Result]:
+    """The results of an earlier run into the same --out (same specimen size,
+    ranks, rate, scatter types and cohesion ratios) for the cases this run
+    does not repeat, so that the table grows run by run (--fresh: start anew)."""
+    if args.fresh or not path.exists():
+        return []
+    old = json.loads(path.read_text())
+    same = all(old["args"].get(k) == getattr(args, k)
+               for k in ("default", "np", "rate", "types", "cr"))
+    if not same:
+        print(f"{path}: other settings, its results are not merged (use another --out)")
+        return []
+    names = {c.name for c in cases}
+    keep = [Result(**r) for r in old["results"] if Case(**r["case"]).name not in names]
+    if keep:
+        print(f"{path}: keeping {len(keep)} earlier results")
+    return keep
+
+
 def main(argv: list[str] | None = None) -> int:
     args = parse_args(argv)
     coef = calibrated_coefficients()
@@ -271,11 +330,13 @@ def main(argv: list[str] | None = None) -> int:
     cases += [Case(R, sc, s) for s in args.seeds for R in args.scatter_range for sc in args.scatter]
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    results: list[Result] = []
+    results: list[Result] = previous_results(out / "results.json", args, cases)
     t0 = time.time()
     for n, case in enumerate(cases, 1):
         print(f"[{n}/{len(cases)}] {case.name} ({time.time() - t0:.0f} s)", flush=True)
         results.append(run_case(case, args, coef))
+        results.sort(key=lambda r: (r.case["scatter"] != "none", r.case["scatter"],
+                                    r.case["range_"], r.case["seed"]))
         record = dict(args={k: (str(v) if isinstance(v, Path) else v) for k, v in vars(args).items()},
                       calibrated=coef, machine=f"{os.cpu_count()} cores",
                       results=[asdict(r) for r in results])
