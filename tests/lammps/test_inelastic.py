@@ -20,27 +20,15 @@ import math
 import numpy as np
 import pytest
 
-import mortar_testlib as mt
+import mortar_testlib as mt  # (puts tools/ on the path)
 
-R = 0.4
-X0 = 1.0
+import lawpaths  # noqa: E402
+
+X0 = lawpaths.X0
 
 
 # ---------------------------------------------------------------------------
 # oracle: the laws of docs/bond_mortar.md
-
-
-def tangential_move(d0, d1):
-    """Tangential displacement at the contact made by a straight move of the
-    centre-to-centre vector from d0 to d1 (no spin): int (d x d')/|d|."""
-    e = (d1[0] - d0[0], d1[1] - d0[1])
-    cross = d0[0] * e[1] - d0[1] * e[0]
-    a = e[0] ** 2 + e[1] ** 2
-    if cross == 0.0 or a == 0.0:
-        return 0.0
-    b = d0[0] * e[0] + d0[1] * e[1]
-    h = abs(cross)
-    return cross / math.sqrt(a) * (math.asinh((a + b) / h) - math.asinh(b / h))
 
 
 class Softening:
@@ -153,58 +141,26 @@ class BondSlip:
 
 
 # ---------------------------------------------------------------------------
-# two discs on a prescribed path
+# two discs on a prescribed path (the deck of tools/lawpaths, which draws the
+# figure of docs/bond_mortar.md from the same cases)
 
 
 def two_discs():
-    return {"two.data": mt.data_text([(1, 1, 0.0, 0.0, R, 1.0), (2, 1, X0, 0.0, R, 1.0)],
-                                     [(1, 1, 1, 2)], box=((-3.0, 4.0), (-3.0, 3.0), (-0.5, 0.5)))}
+    return {"two.data": lawpaths.two_discs_data()}
 
 
-THERMO = ("thermo_style custom step v_dx v_dy v_fx2 v_fy2 ebond f_m[1] f_m[2] f_m[3] f_m[4] "
-          "f_m[7] f_m[8]\nthermo_modify norm no format float %.17g")
-
-
-def path_deck(coeff, legs, dt=1.0):
-    """Disc 1 fixed, disc 2 moved by fix move linear along `legs` [(vx, vy,
-    steps), ...], one run per leg."""
-    runs = "\n".join(f"fix mv2 a2 move linear {vx!r} {vy!r} 0\nrun {n}" for vx, vy, n in legs)
-    return mt.header() + f"""
-read_data       two.data
-pair_style      zero 3.0
-pair_coeff      * *
-special_bonds   lj 1 1 1
-bond_style      mortar
-bond_coeff      1 {coeff}
-fix             m all mortar log breaks.log
-group           a1 id 1
-group           a2 id 2
-fix             mv1 a1 move linear 0 0 0
-fix             2 all enforce2d
-variable        dx equal x[2]-x[1]
-variable        dy equal y[2]-y[1]
-variable        fx2 equal fx[2]
-variable        fy2 equal fy[2]
-timestep        {dt}
-thermo          1
-{THERMO}
-{runs}
-"""
+def path_deck(coeff, legs):
+    return lawpaths.path_deck(coeff, legs)
 
 
 def run_path(wd, coeff, legs):
     run = mt.run_lammps(path_deck(coeff, legs), wd, files=two_discs())
-    dx, dy = run.col("v_dx"), run.col("v_dy")
-    fx, fy = run.col("v_fx2"), run.col("v_fy2")
-    r = np.hypot(dx, dy)
-    nx, ny = dx / r, dy / r
-    # force on 2: -fn n + fs t, t = (-ny, nx)
-    fn = -(fx * nx + fy * ny)
-    fs = fx * -ny + fy * nx
-    us = np.zeros_like(dx)
-    for k in range(1, len(dx)):
-        us[k] = us[k - 1] + tangential_move((dx[k - 1], dy[k - 1]), (dx[k], dy[k]))
-    return run, r - X0, us, fn, fs
+    path = lawpaths.read_path(run.log)
+    return run, path.stretch, path.slip, path.fn, path.fs
+
+
+def case(name):
+    return lawpaths.LAWS[name].coeff, list(lawpaths.LAWS[name].legs)
 
 
 def first_break_row(run):
@@ -215,8 +171,7 @@ def first_break_row(run):
 def test_normal_softening_path(wd):
     """Load into softening, unload into compression, reload to separation."""
     kn, ft, g = 1000.0, 2.0, 0.01      # d0 = 0.002, du = 0.01
-    legs = [(1e-4, 0, 60), (-1e-4, 0, 70), (1e-4, 0, 115)]
-    run, d, us, fn, fs = run_path(wd, f"kn {kn} ks 500 tension {ft} gn {g}", legs)
+    run, d, us, fn, fs = run_path(wd, *case("softening"))
     law = Softening(kn, ft, g)
     brk = first_break_row(run)
     assert brk is not None
@@ -243,9 +198,7 @@ def test_normal_softening_path(wd):
 def test_shear_softening_under_compression(wd):
     """Compress, slide into softening, reverse, slide on to exhaustion."""
     kn, ks, c, mu, g = 1000.0, 500.0, 1.0, 0.5, 0.005    # ku = 0.01
-    legs = [(-1e-4, 0, 10), (0, 1e-4, 60), (0, -1e-4, 40), (0, 2e-4, 120)]
-    run, d, us, fn, fs = run_path(
-        wd, f"kn {kn} ks {ks} cohesion {c} friction {mu} gs {g}", legs)
+    run, d, us, fn, fs = run_path(wd, *case("shear_softening"))
     law = ShearSoftening(ks, c, mu, g)
     brk = first_break_row(run)
     assert brk is not None
@@ -270,9 +223,7 @@ def test_shear_softening_under_compression(wd):
 
 def test_steel_yield_unload_reverse_rupture(wd):
     kn, fy, h, e = 1000.0, 1.0, 0.1, 0.05
-    legs = [(1e-4, 0, 110), (-1e-4, 0, 80), (2e-4, 0, 240)]
-    run, d, us, fn, fs = run_path(
-        wd, f"kn {kn} ks 500 yield {fy} harden {h} rupture {e}", legs)
+    run, d, us, fn, fs = run_path(wd, *case("steel"))
     law = Steel(kn, fy, h, e)
     brk = first_break_row(run)
     assert brk is not None
@@ -294,10 +245,7 @@ def test_steel_yield_unload_reverse_rupture(wd):
 def test_bond_slip_plateau_decay_residual(wd):
     ks = 1e4
     p = dict(fmax=10.0, s1=0.01, s2=0.02, s3=0.05, fres=4.0, alpha=0.4)
-    legs = [(0, 1e-4, 350), (0, -1e-4, 50), (0, 1e-4, 300)]
-    run, d, us, fn, fs = run_path(
-        wd, f"kn 1000 ks {ks} bondslip {p['fmax']} s1 {p['s1']} s2 {p['s2']} s3 {p['s3']} "
-            f"residual {p['fres']} shape {p['alpha']}", legs)
+    run, d, us, fn, fs = run_path(wd, *case("bondslip"))
     law = BondSlip(ks, **p)
     assert first_break_row(run) is None    # bond-slip never breaks
     plateau = residual = 0
