@@ -324,8 +324,14 @@ def test_energy_balance_of_a_softening_lattice(wd):
 def test_lattice_one_and_two_ranks_agree(wd):
     files, _ = lattice_files()
     runs = [mt.run_lammps(lattice_deck(3000), wd / f"np{n}", np_=n, files=files) for n in (1, 2)]
-    # the sums over bonds run in another order on 2 ranks: round-off, which
-    # the breaks (a dynamic event) amplify to ~1e-8 by the end of the run
+    # the sums over bonds run in another order on 2 ranks: round-off, the
+    # same to 1e-9 while the lattice softens, which the breaks (a dynamic
+    # event) amplify to ~1e-8 by the end of the run
+    intact = runs[0].col("f_m[2]") == 0
+    assert intact.sum() >= 10 and runs[0].col("f_m[8]")[intact].max() > 0
+    for name in ("ebond", "ke", "f_m[7]"):
+        a, b = runs[0].col(name)[intact], runs[1].col(name)[intact]
+        assert np.allclose(a, b, rtol=1e-9, atol=1e-15), name
     for name in ("f_m[8]", "f_m[2]", "f_m[3]", "f_m[4]"):
         assert np.array_equal(runs[0].col(name), runs[1].col(name)), name
     for name in ("ebond", "ke", "f_m[7]"):
