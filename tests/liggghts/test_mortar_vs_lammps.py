@@ -111,8 +111,10 @@ def test_inelastic_laws_as_in_lammps(tmp_path, case):
     assert thermo[-1, 10] > 0.0 and nbreak >= 1
 
 
-def test_same_as_lammps_two_ranks(tmp_path):
-    radius, coeff = CASES["bonds-only-vp-damped"]
+@pytest.mark.parametrize("radius, coeff", [CASES["bonds-only-vp-damped"],
+                                           INELASTIC_CASES["softening-normal-and-shear"]],
+                         ids=["bonds-only-vp-damped", "softening-normal-and-shear"])
+def test_same_as_lammps_two_ranks(tmp_path, radius, coeff):
     scene = patch(radius, coeff, nx=10, ny=6)
     out = run_pair_of_engines(tmp_path, scene, 2000, np_=2)
     check_same(out)
