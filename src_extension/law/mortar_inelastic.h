@@ -312,7 +312,7 @@ inline bool inelastic_state_set(const double *h)
 // time).
 struct LawPart {
   double force = 0.0, energy = 0.0, dissipated = 0.0;
-  bool broken = false;
+  int broken = 0;    // 0 or 1 (an int: see SofteningResult)
 };
 
 template <NormalLaw N, bool FLOW = true>
@@ -424,22 +424,67 @@ inline LawPart shear_part(const Laws &laws, const Springs &k, const Strength &s,
 // holds the kInelasticValues history values and advances; the result's
 // `dissipated` is this step's dissipation, including the energy the bond
 // still stored if it fails now (it is removed with the bond).
+// The step's raw outcome (LawStep): the frame, the elastic and total
+// forces, the energies and the failure code, with no selects on the
+// failure yet. The force loops' lanes apply the failure and the bond's
+// activity in one select per output (a chain of selects on related
+// conditions makes GCC 12 split the lane into paths, each with its own
+// masked stores).
+struct LawStep {
+  Frame g;
+  double fn_elastic, fs_elastic, fn, fs, energy, dissipated;
+  int failure;    // Failure as an int: 0 none, 1 tension, 2 shear
+};
+
+template <bool DAMPED, NormalLaw N, ShearLaw S, bool FLOW = true>
+MORTAR_INLINE LawStep law_step(const Kinematics &q, double fraction, State &state,
+                               InelasticState &h, const Springs &k, const Strength &s,
+                               const Laws &laws, double dt)
+{
+  LawStep out;
+  out.g = advance(q, fraction, state, dt);
+  const LawPart normal = normal_part_of<N, FLOW>(laws, k, s, out.g.stretch, state.r0, h);
+  const LawPart shear = shear_part_of<S, FLOW>(laws, k, s, state.us, normal.force, h);
+  out.fn_elastic = normal.force;
+  out.fs_elastic = shear.force;
+  out.energy = normal.energy + shear.energy;
+  // tension wins: 1 if the normal part broke, else 2 if the shear part did
+  const int nb = normal.broken, sb = shear.broken;
+  out.failure = (nb | (sb << 1)) & ~(nb << 1);
+  out.fn = out.fn_elastic;
+  out.fs = out.fs_elastic;
+  if (DAMPED) {    // as apply_forces
+    out.fn += k.cn * out.g.vn;
+    out.fs -= k.cs * out.g.vt;
+  }
+  out.dissipated = normal.dissipated + shear.dissipated + (out.failure != 0 ? out.energy : 0.0);
+  return out;
+}
+
+// One step of a bond under the laws N and S (the brittle parts as in
+// evaluate_at, and bit for bit the same when both parts are brittle). `h`
+// holds the kInelasticValues history values and advances; the result's
+// `dissipated` is this step's dissipation, including the energy the bond
+// still stored if it fails now (it is removed with the bond).
 template <bool DAMPED, NormalLaw N, ShearLaw S, bool FLOW = true>
 MORTAR_INLINE Result evaluate_laws(const Kinematics &q, double fraction, State &state,
                                    InelasticState &h,
                             const Springs &k, const Strength &s, const Laws &laws, double dt)
 {
+  const LawStep st = law_step<DAMPED, N, S, FLOW>(q, fraction, state, h, k, s, laws, dt);
   Result out;
-  const Frame g = advance(q, fraction, state, dt);
-  const LawPart normal = normal_part_of<N, FLOW>(laws, k, s, g.stretch, state.r0, h);
-  const LawPart shear = shear_part_of<S, FLOW>(laws, k, s, state.us, normal.force, h);
-  out.fn_elastic = normal.force;
-  out.fs_elastic = shear.force;
-  out.energy = normal.energy + shear.energy;
-  out.failure = normal.broken ? Failure::tension : shear.broken ? Failure::shear : Failure::none;
-  apply_forces<DAMPED>(g, k, out);
-  const bool fails = out.failure != Failure::none;
-  out.dissipated = normal.dissipated + shear.dissipated + (fails ? out.energy : 0.0);
+  out.fn_elastic = st.fn_elastic;
+  out.fs_elastic = st.fs_elastic;
+  out.energy = st.energy;
+  out.failure = static_cast<Failure>(st.failure);
+  out.fn = st.fn;
+  out.fs = st.fs;
+  const bool holds = st.failure == 0;    // a failed bond carries no force (apply_forces)
+  out.fx = holds ? st.fn * st.g.nx - st.fs * st.g.tx : 0.0;
+  out.fy = holds ? st.fn * st.g.ny - st.fs * st.g.ty : 0.0;
+  out.ti = holds ? -st.g.li * st.fs : 0.0;
+  out.tj = holds ? -st.g.lj * st.fs : 0.0;
+  out.dissipated = st.dissipated;
   return out;
 }
 

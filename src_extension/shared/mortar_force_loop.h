@@ -166,9 +166,10 @@ MORTAR_INLINE int evaluate_lane_laws(LawChunk &out, int c, bool active, double d
   const mortar::Springs k{kn, ks, cn, cs};
   mortar::State s{r0, us0};
   InelasticState h = h_in;
-  const mortar::Result r =
-      evaluate_laws<DAMPED, N, S, COMMIT>(q, fraction, s, h, k, strength, laws, dt);
-  const bool fails = active && r.failure != mortar::Failure::none;
+  const LawStep r = law_step<DAMPED, N, S, COMMIT>(q, fraction, s, h, k, strength, laws, dt);
+  // the failure and the activity combined once: one select per output
+  const bool fails = active && r.failure != 0;
+  const bool keep = active && r.failure == 0;    // a failed bond carries no force
   const bool commit = COMMIT && active;
   us = active ? s.us : us0;
   // only the values the laws use are written (compile-time choices: a
@@ -179,13 +180,13 @@ MORTAR_INLINE int evaluate_lane_laws(LawChunk &out, int c, bool active, double d
     h2 = commit ? h.shear_a : h_in.shear_a;
     h3 = commit ? h.shear_b : h_in.shear_b;
   }
-  out.fx[c] = active ? r.fx : 0.0;
-  out.fy[c] = active ? r.fy : 0.0;
-  out.ti[c] = active ? r.ti : 0.0;
-  out.tj[c] = active ? r.tj : 0.0;
+  out.fx[c] = keep ? r.fn * r.g.nx - r.fs * r.g.tx : 0.0;
+  out.fy[c] = keep ? r.fn * r.g.ny - r.fs * r.g.ty : 0.0;
+  out.ti[c] = keep ? -r.g.li * r.fs : 0.0;
+  out.tj[c] = keep ? -r.g.lj * r.fs : 0.0;
   out.fn_el[c] = r.fn_elastic;
   out.fs_el[c] = r.fs_elastic;
-  out.failure[c] = fails ? static_cast<int>(r.failure) : 0;
+  out.failure[c] = fails ? r.failure : 0;
   out.energy[c] = active ? r.energy : 0.0;
   out.dissipated[c] = commit ? r.dissipated : (fails ? r.energy : 0.0);
   const bool finite = std::fabs(r.fn + r.fs) <= std::numeric_limits<double>::max();
