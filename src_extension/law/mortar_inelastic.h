@@ -53,11 +53,16 @@ MORTAR_INLINE double softening_envelope(const NormalSoftening &p, double d)
   return d <= d0 ? p.kn * d : (d >= du ? 0.0 : slope * (du - d));
 }
 
-// The flags of these results are ints, not bools: GCC 12 keeps a struct
-// with a bool member in memory, which stops the force loops' vectoriser.
+// The flags of these results are 64-bit ints, not bools: GCC 12 keeps a
+// struct with a bool member in memory, which stops the force loops'
+// vectoriser, and a 32-bit int in a lane doubles the lanes per iteration
+// (16 with AVX-512: every double then takes two registers, and the lane
+// spills).
+using LaneFlag = long long;
+
 struct SofteningResult {
-  double fn;       // normal force
-  int broken;      // the opening reached d_u
+  double fn;            // normal force
+  LaneFlag broken;      // the opening reached d_u
 };
 
 // Normal force at opening d; dmax is advanced (history).
@@ -97,8 +102,8 @@ struct ShearState {
 };
 
 struct ShearResult {
-  double fs;        // tangential force (on j along t)
-  int broken;       // cohesion exhausted
+  double fs;             // tangential force (on j along t)
+  LaneFlag broken;       // cohesion exhausted
 };
 
 MORTAR_INLINE double softened_cohesion(const ShearSoftening &p, double kappa)
@@ -163,7 +168,7 @@ struct SteelState {
 
 struct SteelResult {
   double fn;
-  int ruptured;
+  LaneFlag ruptured;
 };
 
 // flow = false: the trial force only (as for softening_shear).
@@ -251,6 +256,36 @@ MORTAR_INLINE double softening_normal_dissipation(const NormalSoftening &p, doub
   return dmax <= d0 ? 0.0 : (dmax >= du ? p.g : partial);
 }
 
+// The constants of a softening law (per type where the springs are: the
+// force loops compute them once per type, out of the lanes).
+struct SofteningConstants {
+  double kn, ft, g;
+  double d0, du, slope;    // peak opening, ultimate opening, slope of the falling branch
+  double peak_work;        // Ft d0 / 2, the work up to the peak
+};
+
+MORTAR_INLINE SofteningConstants softening_constants(const NormalSoftening &p)
+{
+  SofteningConstants c;
+  c.kn = p.kn;
+  c.ft = p.ft;
+  c.g = p.g;
+  c.d0 = p.ft / p.kn;
+  c.du = 2.0 * p.g / p.ft;
+  c.slope = p.ft / (c.du - c.d0);
+  c.peak_work = 0.5 * p.ft * c.d0;
+  return c;
+}
+
+// softening_normal_dissipation at dmax, with fall = slope (du - dmax) given
+// (the envelope there when d0 < dmax < du).
+MORTAR_INLINE double softening_dissipation(const SofteningConstants &p, double dmax, double fall)
+{
+  const double partial =
+      p.peak_work + 0.5 * (p.ft + fall) * (dmax - p.d0) - 0.5 * fall * dmax;
+  return dmax <= p.d0 ? 0.0 : (dmax >= p.du ? p.g : partial);
+}
+
 // ---------------------------------------------------------------------------
 // The laws of one bond type, as bond_coeff's keywords choose them, and one
 // step of a bond under them (the engines' path for the types that use any).
@@ -312,7 +347,7 @@ inline bool inelastic_state_set(const double *h)
 // time).
 struct LawPart {
   double force = 0.0, energy = 0.0, dissipated = 0.0;
-  int broken = 0;    // 0 or 1 (an int: see SofteningResult)
+  LaneFlag broken = 0;    // 0 or 1 (see SofteningResult)
 };
 
 template <NormalLaw N, bool FLOW = true>
@@ -321,16 +356,25 @@ MORTAR_INLINE LawPart normal_part_of(const Laws &laws, const Springs &k, const S
 {
   LawPart out;
   if (N == NormalLaw::softening) {
-    const NormalSoftening p{k.kn, s.tension, laws.gn};
-    const double before = softening_normal_dissipation(p, h.normal_a);
-    const SofteningResult r = softening_normal(p, d, h.normal_a);
+    // softening_normal and softening_normal_dissipation with their shared
+    // terms computed once (the falling branch at the opening reached is the
+    // force's secant and the dissipation's envelope) and no nested selects:
+    // the same arithmetic, bit for bit
+    const SofteningConstants p = softening_constants(NormalSoftening{k.kn, s.tension, laws.gn});
+    const double before = softening_dissipation(p, h.normal_a, p.slope * (p.du - h.normal_a));
+    const double reached = d > h.normal_a ? d : h.normal_a;
+    const double fall = p.slope * (p.du - reached);    // the envelope beyond d0, up to du
+    // (the selects test doubles: a select on an int's value between doubles
+    // stops GCC 12's vectoriser)
+    const double secant = reached <= p.d0 ? p.kn : (reached >= p.du ? 0.0 : fall) / reached;
+    const double fn = d <= 0.0 ? p.kn * d : secant * d;
     // below the peak opening the secant is kn: no damage to remember (and
-    // the bond is not counted as damaged)
-    h.normal_a = h.normal_a <= p.ft / p.kn ? 0.0 : h.normal_a;
-    out.force = r.fn;
-    out.energy = 0.5 * r.fn * d;    // secant (or kn in compression): F d / 2
-    out.dissipated = softening_normal_dissipation(p, h.normal_a) - before;
-    out.broken = r.broken;
+    // the bond is not counted as damaged); the dissipation there is 0
+    h.normal_a = reached <= p.d0 ? 0.0 : reached;
+    out.force = fn;
+    out.energy = 0.5 * fn * d;    // secant (or kn in compression): F d / 2
+    out.dissipated = softening_dissipation(p, reached, fall) - before;
+    out.broken = reached >= p.du;
   } else if (N == NormalLaw::steel) {
     const Steel p{k.kn, laws.fy, laws.harden, laws.rupture};
     SteelState st{h.normal_a, h.normal_b};
@@ -399,6 +443,57 @@ MORTAR_INLINE LawPart shear_part_of(const Laws &laws, const Springs &k, const St
   return out;
 }
 
+// The laws' parts for a bond with no history (all kInelasticValues zero)
+// that stays in its elastic range this step: what normal_part_of and
+// shear_part_of give then, bit for bit (the same expressions with the
+// history's zeros), without the softening's secant division, its
+// dissipation or the return mappings. `elastic` is 0 when the step leaves
+// the elastic range (the force loops then take the full laws).
+template <NormalLaw N>
+MORTAR_INLINE LawPart normal_elastic_of(const Laws &laws, const Springs &k, const Strength &s,
+                                        double d, double r0, LaneFlag &elastic)
+{
+  if (N == NormalLaw::softening) {
+    const SofteningConstants p = softening_constants(NormalSoftening{k.kn, s.tension, laws.gn});
+    LawPart out;
+    // dmax 0: the opening reached is max(d, 0), at most d0 and short of du
+    elastic = (d <= p.d0) & (d < p.du) & (0.0 < p.du);
+    out.force = p.kn * d;           // the secant is kn below d0 (and in compression)
+    out.energy = 0.5 * out.force * d;
+    out.dissipated = 0.0;           // D(0) - D(0)
+    out.broken = 0;
+    return out;
+  } else if (N == NormalLaw::steel) {
+    InelasticState zero;
+    const LawPart out = normal_part_of<N, false>(laws, k, s, d, r0, zero);
+    // steel_normal's yield test with dp = alpha = 0
+    elastic = !(std::fabs(k.kn * d) - laws.fy > 0.0);
+    return out;
+  } else {
+    InelasticState zero;
+    elastic = 1;
+    return normal_part_of<N, false>(laws, k, s, d, r0, zero);
+  }
+}
+
+template <ShearLaw S>
+MORTAR_INLINE LawPart shear_elastic_of(const Laws &laws, const Springs &k, const Strength &s,
+                                       double us, double fn, LaneFlag &elastic)
+{
+  InelasticState zero;
+  const LawPart out = shear_part_of<S, false>(laws, k, s, us, fn, zero);
+  if (S == ShearLaw::softening) {
+    // softening_shear's flow test with sp = kappa = 0
+    const ShearSoftening p{k.ks, s.cohesion, s.friction, laws.gs};
+    const double compression = fn < 0.0 ? -fn : 0.0;
+    const double capacity = softened_cohesion(p, 0.0) + p.friction * compression;
+    elastic = !(std::fabs(out.force) - capacity > 0.0);
+  } else {
+    elastic = S != ShearLaw::bond_slip;
+  }
+  return out;
+}
+
 inline LawPart normal_part(const Laws &laws, const Springs &k, const Strength &s, double d,
                            double r0, InelasticState &h)
 {
@@ -433,23 +528,31 @@ inline LawPart shear_part(const Laws &laws, const Springs &k, const Strength &s,
 struct LawStep {
   Frame g;
   double fn_elastic, fs_elastic, fn, fs, energy, dissipated;
-  int failure;    // Failure as an int: 0 none, 1 tension, 2 shear
+  LaneFlag failure;    // Failure as a number: 0 none, 1 tension, 2 shear
 };
 
-template <bool DAMPED, NormalLaw N, ShearLaw S, bool FLOW = true>
+// ELASTIC: the bond has no history and `elastic` tells whether it stayed
+// elastic (normal_elastic_of); `h` is then not used.
+template <bool DAMPED, NormalLaw N, ShearLaw S, bool FLOW = true, bool ELASTIC = false>
 MORTAR_INLINE LawStep law_step(const Kinematics &q, double fraction, State &state,
                                InelasticState &h, const Springs &k, const Strength &s,
-                               const Laws &laws, double dt)
+                               const Laws &laws, double dt, LaneFlag *elastic = nullptr)
 {
   LawStep out;
   out.g = advance(q, fraction, state, dt);
-  const LawPart normal = normal_part_of<N, FLOW>(laws, k, s, out.g.stretch, state.r0, h);
-  const LawPart shear = shear_part_of<S, FLOW>(laws, k, s, state.us, normal.force, h);
+  LaneFlag normal_elastic = 1, shear_elastic = 1;
+  const LawPart normal =
+      ELASTIC ? normal_elastic_of<N>(laws, k, s, out.g.stretch, state.r0, normal_elastic)
+              : normal_part_of<N, FLOW>(laws, k, s, out.g.stretch, state.r0, h);
+  const LawPart shear =
+      ELASTIC ? shear_elastic_of<S>(laws, k, s, state.us, normal.force, shear_elastic)
+              : shear_part_of<S, FLOW>(laws, k, s, state.us, normal.force, h);
+  if (ELASTIC) *elastic = normal_elastic & shear_elastic;
   out.fn_elastic = normal.force;
   out.fs_elastic = shear.force;
   out.energy = normal.energy + shear.energy;
   // tension wins: 1 if the normal part broke, else 2 if the shear part did
-  const int nb = normal.broken, sb = shear.broken;
+  const LaneFlag nb = normal.broken, sb = shear.broken;
   out.failure = (nb | (sb << 1)) & ~(nb << 1);
   out.fn = out.fn_elastic;
   out.fs = out.fs_elastic;
@@ -476,7 +579,7 @@ MORTAR_INLINE Result evaluate_laws(const Kinematics &q, double fraction, State &
   out.fn_elastic = st.fn_elastic;
   out.fs_elastic = st.fs_elastic;
   out.energy = st.energy;
-  out.failure = static_cast<Failure>(st.failure);
+  out.failure = static_cast<Failure>(static_cast<int>(st.failure));
   out.fn = st.fn;
   out.fs = st.fs;
   const bool holds = st.failure == 0;    // a failed bond carries no force (apply_forces)

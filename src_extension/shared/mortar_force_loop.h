@@ -44,7 +44,17 @@ struct LawChunk {
   alignas(64) double fn_el[size], fs_el[size], energy[size];
   alignas(64) int failure[size];
   alignas(64) double dissipated[size];    // by each bond this step (the passes of the laws)
-  alignas(64) int flags[size];            // Flags of each bond (the passes of the laws)
+  // the passes of the laws: each bond's failure | Flags << 2, 64 bits (no
+  // 32-bit values in their lanes, see LaneFlag)
+  alignas(64) LaneFlag lane[size];
+  // the passes of the laws: the bonds' atom state, gathered first
+  struct Gathered {
+    alignas(64) double dx[size], dy[size], dvx[size], dvy[size], wi[size], wj[size];
+    alignas(64) double active[size];    // 1 for a bond of type > 0, else 0
+    alignas(64) double us_new[size];    // the elastic lanes' us
+  } gathered;
+  static constexpr int lane_shift = 2;
+  static constexpr LaneFlag not_elastic = 1 << 8;    // see evaluate_lane_laws
   // The chunk's dissipation, summed in bond order (the same whatever the
   // vector width).
   double dissipated_sum(int count) const
@@ -151,8 +161,11 @@ MORTAR_LAW_PASS_TARGETS int law_pass(const LawInput &in, int count, int uniform_
 // a bond that fails counts. (A
 // template argument: a run-time test of dt in the lane stops GCC 12 from
 // vectorising the loop.)
-template <bool DAMPED, NormalLaw N, ShearLaw S, bool COMMIT = true>
-MORTAR_INLINE int evaluate_lane_laws(LawChunk &out, int c, bool active, double dx, double dy,
+// ELASTIC: the elastic lane (law_step's ELASTIC): no history written, and
+// LawChunk::not_elastic set for an active bond that has history or leaves
+// its elastic range (its chunk then takes the full lanes).
+template <bool DAMPED, NormalLaw N, ShearLaw S, bool COMMIT = true, bool ELASTIC = false>
+MORTAR_INLINE LaneFlag evaluate_lane_laws(LawChunk &out, int c, bool active, double dx, double dy,
                               double dvx, double dvy, double wi, double wj, double fraction,
                               double r0, double &us, double kn, double ks, double cn, double cs,
                               const Strength &strength, const Laws &laws, double &h0, double &h1,
@@ -166,19 +179,27 @@ MORTAR_INLINE int evaluate_lane_laws(LawChunk &out, int c, bool active, double d
   const mortar::Springs k{kn, ks, cn, cs};
   mortar::State s{r0, us0};
   InelasticState h = h_in;
-  const LawStep r = law_step<DAMPED, N, S, COMMIT>(q, fraction, s, h, k, strength, laws, dt);
-  // the failure and the activity combined once: one select per output
-  const bool fails = active && r.failure != 0;
-  const bool keep = active && r.failure == 0;    // a failed bond carries no force
-  const bool commit = COMMIT && active;
-  us = active ? s.us : us0;
+  LaneFlag elastic = 1;
+  const LawStep r =
+      law_step<DAMPED, N, S, COMMIT, ELASTIC>(q, fraction, s, h, k, strength, laws, dt, &elastic);
+  // The failure and the activity combined once, in one 64-bit value: -1
+  // for an inactive bond, else the failure code; every output is one select
+  // on a test of it (bools combined as values, or selects of 32-bit values,
+  // stop GCC 12's vectoriser).
+  const LaneFlag state = active ? r.failure : -1;
+  const bool fails = state > 0;
+  const bool keep = state == 0;    // a failed bond carries no force
+  const bool commit = COMMIT && state >= 0;
+  us = state >= 0 ? s.us : us0;
   // only the values the laws use are written (compile-time choices: a
   // store of an unchanged value also stops the vectoriser)
-  if (N != NormalLaw::brittle) h0 = commit ? h.normal_a : h_in.normal_a;
-  if (N == NormalLaw::steel) h1 = commit ? h.normal_b : h_in.normal_b;
-  if (S != ShearLaw::brittle) {
-    h2 = commit ? h.shear_a : h_in.shear_a;
-    h3 = commit ? h.shear_b : h_in.shear_b;
+  if (!ELASTIC) {
+    if (N != NormalLaw::brittle) h0 = commit ? h.normal_a : h_in.normal_a;
+    if (N == NormalLaw::steel) h1 = commit ? h.normal_b : h_in.normal_b;
+    if (S != ShearLaw::brittle) {
+      h2 = commit ? h.shear_a : h_in.shear_a;
+      h3 = commit ? h.shear_b : h_in.shear_b;
+    }
   }
   out.fx[c] = keep ? r.fn * r.g.nx - r.fs * r.g.tx : 0.0;
   out.fy[c] = keep ? r.fn * r.g.ny - r.fs * r.g.ty : 0.0;
@@ -186,11 +207,21 @@ MORTAR_INLINE int evaluate_lane_laws(LawChunk &out, int c, bool active, double d
   out.tj[c] = keep ? -r.g.lj * r.fs : 0.0;
   out.fn_el[c] = r.fn_elastic;
   out.fs_el[c] = r.fs_elastic;
-  out.failure[c] = fails ? r.failure : 0;
-  out.energy[c] = active ? r.energy : 0.0;
+  out.energy[c] = state >= 0 ? r.energy : 0.0;
   out.dissipated[c] = commit ? r.dissipated : (fails ? r.energy : 0.0);
   const bool finite = std::fabs(r.fn + r.fs) <= std::numeric_limits<double>::max();
-  return (fails ? LawChunk::broken : 0) | (active && !finite ? LawChunk::nonfinite : 0);
+  // the failure (for out.failure) and the Flags
+  LaneFlag code = fails ? state | LaneFlag(LawChunk::broken) << LawChunk::lane_shift : 0;
+  code |= finite ? 0 : (state >= 0 ? LaneFlag(LawChunk::nonfinite) << LawChunk::lane_shift : 0);
+  if (ELASTIC) {
+    // the history the laws use is zero (the elastic lane assumes it)
+    const bool no_history = (N == NormalLaw::brittle || h_in.normal_a == 0.0) &
+                            (N != NormalLaw::steel || h_in.normal_b == 0.0) &
+                            (S == ShearLaw::brittle || (h_in.shear_a == 0.0) & (h_in.shear_b == 0.0));
+    const LaneFlag leaves = no_history ? (elastic != 0 ? 0 : LawChunk::not_elastic) : LawChunk::not_elastic;
+    code |= state >= 0 ? leaves : 0;
+  }
+  return code;
 }
 
 // The laws for `count` bonds of mixed types, one bond after the other, each
@@ -221,7 +252,9 @@ int inelastic_pass(const LawInput &in, int count, LawChunk &out)
           in.strength_type[t], laws, in.inelastic[0][c], in.inelastic[1][c], in.inelastic[2][c],
           in.inelastic[3][c], in.dt);
     };
-    flags |= dispatch_laws(laws, lane);
+    const LaneFlag code = dispatch_laws(laws, lane);
+    out.failure[c] = static_cast<int>(code & ((1 << LawChunk::lane_shift) - 1));
+    flags |= static_cast<int>(code >> LawChunk::lane_shift);
   }
   return flags;
 }
@@ -247,24 +280,71 @@ MORTAR_LAW_PASS_TARGETS int law_pass_laws(const LawInput &in, int count, int typ
   const Laws laws = in.laws_type[type];
   const double kn = in.kn_type[type], ks = in.ks_type[type];
   const double dt = in.dt;
-  int *__restrict lane_flags = out.flags;
+  LaneFlag *__restrict lane = out.lane;
   if (dt == 0.0) return inelastic_pass<DAMPED>(in, count, out);    // a setup
 
   // the flags go through an array: GCC 12 does not vectorise this loop
   // with an `omp simd reduction` (the privatised reduction array defeats
   // its analysis of the lane index)
+  // First the atoms' state of each bond, into bond-ordered arrays (the
+  // row's ints, gathers): the lanes of the laws then hold no 32-bit value
+  // (see LaneFlag) and read their inputs with unit stride.
+  LawChunk::Gathered &in_c = out.gathered;
 #pragma omp simd
   for (int c = 0; c < count; c++) {
     const int i3 = 3 * rows[3 * c], j3 = 3 * rows[3 * c + 1];
-    lane_flags[c] = evaluate_lane_laws<DAMPED, N, S>(
-        out, c, rows[3 * c + 2] > 0, x[j3] - x[i3], x[j3 + 1] - x[i3 + 1], v[j3] - v[i3],
-        v[j3 + 1] - v[i3 + 1], omega[i3 + 2], omega[j3 + 2], fraction[c], r0[c], us[c],
-        PERBOND ? kn_bond[c] : kn, PERBOND ? ks_bond[c] : ks, DAMPED ? cn_bond[c] : 0.0,
-        DAMPED ? cs_bond[c] : 0.0, strength, laws, h0[c], h1[c], h2[c], h3[c], dt);
+    in_c.dx[c] = x[j3] - x[i3];
+    in_c.dy[c] = x[j3 + 1] - x[i3 + 1];
+    in_c.dvx[c] = v[j3] - v[i3];
+    in_c.dvy[c] = v[j3 + 1] - v[i3 + 1];
+    in_c.wi[c] = omega[i3 + 2];
+    in_c.wj[c] = omega[j3 + 2];
+    in_c.active[c] = rows[3 * c + 2] > 0 ? 1.0 : 0.0;
   }
-  int flags = 0;
-  for (int c = 0; c < count; c++) flags |= lane_flags[c];
-  return flags;
+  const double *__restrict gdx = in_c.dx, *__restrict gdy = in_c.dy;
+  const double *__restrict gdvx = in_c.dvx, *__restrict gdvy = in_c.dvy;
+  const double *__restrict gwi = in_c.wi, *__restrict gwj = in_c.wj;
+  const double *__restrict gactive = in_c.active;
+  // First every bond as if elastic with no history (the common case: the
+  // bonds away from a crack), which is much shorter than the laws' full
+  // step; its results are the full step's bit for bit when it holds. The
+  // tangential displacements go to a scratch array until it is known to
+  // hold for the whole chunk; otherwise the chunk takes the full lanes.
+  double *__restrict us_new = in_c.us_new;
+  LaneFlag not_elastic = 0;
+  // (not for steel alone: its elastic lane is hardly shorter than its full
+  // one, and the pre-pass would cost more than it saves)
+  constexpr bool elastic_first = N == NormalLaw::softening || S == ShearLaw::softening;
+  if (elastic_first) {
+#pragma omp simd
+    for (int c = 0; c < count; c++) {
+      us_new[c] = us[c];
+      lane[c] = evaluate_lane_laws<DAMPED, N, S, true, true>(
+          out, c, gactive[c] != 0.0, gdx[c], gdy[c], gdvx[c], gdvy[c], gwi[c], gwj[c],
+          fraction[c], r0[c], us_new[c], PERBOND ? kn_bond[c] : kn, PERBOND ? ks_bond[c] : ks,
+          DAMPED ? cn_bond[c] : 0.0, DAMPED ? cs_bond[c] : 0.0, strength, laws, h0[c], h1[c],
+          h2[c], h3[c], dt);
+    }
+    for (int c = 0; c < count; c++) not_elastic |= lane[c];
+    not_elastic &= LawChunk::not_elastic;
+    if (!not_elastic)
+      for (int c = 0; c < count; c++) us[c] = us_new[c];
+  }
+  if (!elastic_first || not_elastic) {
+#pragma omp simd
+    for (int c = 0; c < count; c++)
+      lane[c] = evaluate_lane_laws<DAMPED, N, S>(
+          out, c, gactive[c] != 0.0, gdx[c], gdy[c], gdvx[c], gdvy[c], gwi[c], gwj[c],
+          fraction[c], r0[c], us[c], PERBOND ? kn_bond[c] : kn, PERBOND ? ks_bond[c] : ks,
+          DAMPED ? cn_bond[c] : 0.0, DAMPED ? cs_bond[c] : 0.0, strength, laws, h0[c], h1[c],
+          h2[c], h3[c], dt);
+  }
+  LaneFlag flags = 0;
+  for (int c = 0; c < count; c++) {
+    out.failure[c] = static_cast<int>(lane[c] & ((1 << LawChunk::lane_shift) - 1));
+    flags |= lane[c];
+  }
+  return static_cast<int>(flags >> LawChunk::lane_shift) & (LawChunk::broken | LawChunk::nonfinite);
 }
 
 // The passes of one chunk whose bonds include a type with an inelastic law:
