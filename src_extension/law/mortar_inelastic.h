@@ -481,15 +481,34 @@ MORTAR_INLINE LawPart shear_elastic_of(const Laws &laws, const Springs &k, const
                                        double us, double fn, LaneFlag &elastic)
 {
   InelasticState zero;
-  const LawPart out = shear_part_of<S, false>(laws, k, s, us, fn, zero);
+  LawPart out;
+  if (S != ShearLaw::bond_slip) {
+    out = shear_part_of<S, false>(laws, k, s, us, fn, zero);
+  } else {    // shear_part_of's bond-slip with sp = 0 and the trial force (no pow)
+    const double sp = 0.0;
+    out.force = -k.ks * (us - sp);
+    out.energy = 0.5 * k.ks * (us - sp) * (us - sp);
+    out.dissipated = std::fabs(out.force) * std::fabs(sp - sp);
+  }
   if (S == ShearLaw::softening) {
     // softening_shear's flow test with sp = kappa = 0
     const ShearSoftening p{k.ks, s.cohesion, s.friction, laws.gs};
     const double compression = fn < 0.0 ? -fn : 0.0;
     const double capacity = softened_cohesion(p, 0.0) + p.friction * compression;
     elastic = !(std::fabs(out.force) - capacity > 0.0);
+  } else if (S == ShearLaw::bond_slip) {
+    // bond_slip_shear's test |trial| <= F(slip) on the rising branch
+    // without its pow: for x = slip/s1 in [0, 1] and 0 <= alpha <= 1,
+    // x^alpha >= x, so a trial within Fmax x (less a margin far above pow's
+    // rounding) is within the capacity; smax stays below s2 (not stored).
+    // Otherwise (or for alpha > 1) the bond takes the full law.
+    const BondSlip &p = laws.slip;
+    const double slip = std::fabs(us);
+    const double bound = p.fmax * (slip / p.s1) * (1.0 - 1e-12);
+    elastic = (slip <= p.s1) & (slip <= p.s2) & (p.alpha >= 0.0) & (p.alpha <= 1.0) &
+              (std::fabs(out.force) <= bound);
   } else {
-    elastic = S != ShearLaw::bond_slip;
+    elastic = 1;
   }
   return out;
 }

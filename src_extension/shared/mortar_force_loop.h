@@ -312,9 +312,10 @@ MORTAR_LAW_PASS_TARGETS int law_pass_laws(const LawInput &in, int count, int typ
   // hold for the whole chunk; otherwise the chunk takes the full lanes.
   double *__restrict us_new = in_c.us_new;
   LaneFlag not_elastic = 0;
-  // (not for steel alone: its elastic lane is hardly shorter than its full
-  // one, and the pre-pass would cost more than it saves)
-  constexpr bool elastic_first = N == NormalLaw::softening || S == ShearLaw::softening;
+  // (for steel too: its elastic lane is hardly shorter than the full one,
+  // but it writes no history, which saves more than the pre-pass costs in
+  // a large run; bond-slip's full step is the scalar one, inelastic_pass)
+  constexpr bool elastic_first = true;
   if (elastic_first) {
 #pragma omp simd
     for (int c = 0; c < count; c++) {
@@ -330,7 +331,10 @@ MORTAR_LAW_PASS_TARGETS int law_pass_laws(const LawInput &in, int count, int typ
     if (!not_elastic)
       for (int c = 0; c < count; c++) us[c] = us_new[c];
   }
-  if (!elastic_first || not_elastic) {
+  if (S == ShearLaw::bond_slip) {
+    // the envelope's pow does not vectorise: bond by bond
+    if (not_elastic) return inelastic_pass<DAMPED>(in, count, out);
+  } else if (!elastic_first || not_elastic) {
 #pragma omp simd
     for (int c = 0; c < count; c++)
       lane[c] = evaluate_lane_laws<DAMPED, N, S>(
@@ -353,12 +357,12 @@ MORTAR_LAW_PASS_TARGETS int law_pass_laws(const LawInput &in, int count, int typ
 template <bool DAMPED, bool PERBOND>
 int laws_pass(const LawInput &in, int count, int uniform_type, LawChunk &out)
 {
-  if (uniform_type > 0 && in.laws_type[uniform_type].shear != ShearLaw::bond_slip) {
+  if (uniform_type > 0) {
     auto pass = [&](auto normal, auto shear) {
       return law_pass_laws<DAMPED, PERBOND, decltype(normal)::value, decltype(shear)::value>(
           in, count, uniform_type, out);
     };
-    return dispatch_laws<false>(in.laws_type[uniform_type], pass);
+    return dispatch_laws(in.laws_type[uniform_type], pass);
   }
   return inelastic_pass<DAMPED>(in, count, out);
 }

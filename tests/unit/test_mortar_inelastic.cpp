@@ -324,3 +324,70 @@ TEST(Laws, SteelRupturesAtItsStrainAndCountsAsTension)
   EXPECT_EQ(r.fx, 0.0);
   EXPECT_NEAR(dissipated, r.energy + 1.0 * (2.0 * 0.05 - 2.0 * 0.0499), 1e-12);
 }
+
+// The force loops' elastic pre-pass (law_step's ELASTIC) must give the full
+// step's results bit for bit whenever it reports the bond elastic (a bond
+// with no history), and must report a bond that yields, softens, slips or
+// passes the peak as not elastic.
+template <NormalLaw N, ShearLaw S> void check_elastic_lane(const Laws &laws)
+{
+  const Springs k{100.0, 33.0, 0.0, 0.0};
+  const Strength s{10.0, 10.0, 0.5};
+  int elastic_seen = 0, inelastic_seen = 0;
+  for (int n = 0; n < 4000; n++) {
+    // openings and slips from well inside to well beyond the elastic range
+    const double scale = 1e-4 * std::pow(1.004, n);
+    const Kinematics q{1.0 + scale * std::sin(0.7 * n), scale * std::cos(1.3 * n),
+                       0.3 * std::sin(7.0 * n), -0.2 * std::cos(n), 0.5 * std::sin(2.0 * n),
+                       -0.4, 0.5, 0.5};
+    State a{1.0, scale * std::sin(5.0 * n)}, b = a;
+    InelasticState ha, hb;
+    LaneFlag elastic = -1;
+    const LawStep full = law_step<false, N, S>(q, 0.5, a, ha, k, s, laws, 1e-3);
+    const LawStep fast = law_step<false, N, S, true, true>(q, 0.5, b, hb, k, s, laws, 1e-3, &elastic);
+    double stored[kInelasticValues];
+    store_inelastic(ha, stored);
+    const bool changed = inelastic_state_set(stored);
+    if (!elastic) {
+      inelastic_seen++;
+      continue;
+    }
+    elastic_seen++;
+    EXPECT_FALSE(changed) << n;    // an elastic step leaves no history
+    EXPECT_EQ(full.fn, fast.fn) << n;
+    EXPECT_EQ(full.fs, fast.fs) << n;
+    EXPECT_EQ(full.fn_elastic, fast.fn_elastic) << n;
+    EXPECT_EQ(full.fs_elastic, fast.fs_elastic) << n;
+    EXPECT_EQ(full.energy, fast.energy) << n;
+    EXPECT_EQ(full.dissipated, fast.dissipated) << n;
+    EXPECT_EQ(full.failure, fast.failure) << n;
+    EXPECT_EQ(a.us, b.us) << n;
+  }
+  EXPECT_GT(elastic_seen, 100);
+  EXPECT_GT(inelastic_seen, 100);
+}
+
+TEST(Laws, ElasticLaneIsTheFullStepWhileElastic)
+{
+  Laws soft;
+  soft.normal = NormalLaw::softening;
+  soft.gn = 10.0;
+  check_elastic_lane<NormalLaw::softening, ShearLaw::brittle>(soft);
+  Laws shear;
+  shear.shear = ShearLaw::softening;
+  shear.gs = 10.0;
+  check_elastic_lane<NormalLaw::brittle, ShearLaw::softening>(shear);
+  Laws both = soft;
+  both.shear = ShearLaw::softening;
+  both.gs = 10.0;
+  check_elastic_lane<NormalLaw::softening, ShearLaw::softening>(both);
+  Laws steel;
+  steel.normal = NormalLaw::steel;
+  steel.fy = 10.0;
+  steel.harden = 0.05;
+  check_elastic_lane<NormalLaw::steel, ShearLaw::brittle>(steel);
+  Laws slip;
+  slip.shear = ShearLaw::bond_slip;
+  slip.slip = BondSlip{0.0, 10.0, 0.1, 0.2, 0.5, 4.0, 0.4};
+  check_elastic_lane<NormalLaw::brittle, ShearLaw::bond_slip>(slip);
+}
