@@ -226,8 +226,8 @@ MORTAR_INLINE LaneFlag evaluate_lane_laws(LawChunk &out, int c, bool active, dou
 
 // The laws for `count` bonds of mixed types, one bond after the other, each
 // by its type's laws (brittle types as the vectorised pass gives them), and
-// for the bond-slip law (its rising branch needs pow, which does not
-// vectorise). Springs per bond when the adapter keeps them (kn_bond
+// for the bond-slip chunks that leave the elastic range (the envelope's
+// rising branch needs pow, which does not vectorise). Springs per bond when the adapter keeps them (kn_bond
 // non-null), otherwise per type; dashpots per bond with DAMPED.
 template <bool DAMPED>
 int inelastic_pass(const LawInput &in, int count, LawChunk &out)
@@ -283,9 +283,9 @@ MORTAR_LAW_PASS_TARGETS int law_pass_laws(const LawInput &in, int count, int typ
   LaneFlag *__restrict lane = out.lane;
   if (dt == 0.0) return inelastic_pass<DAMPED>(in, count, out);    // a setup
 
-  // the flags go through an array: GCC 12 does not vectorise this loop
-  // with an `omp simd reduction` (the privatised reduction array defeats
-  // its analysis of the lane index)
+  // (the flags go through an array, `lane`: GCC 12 does not vectorise these
+  // loops with an `omp simd reduction`, the privatised reduction array
+  // defeats its analysis of the lane index)
   // First the atoms' state of each bond, into bond-ordered arrays (the
   // row's ints, gathers): the lanes of the laws then hold no 32-bit value
   // (see LaneFlag) and read their inputs with unit stride.
@@ -352,8 +352,8 @@ MORTAR_LAW_PASS_TARGETS int law_pass_laws(const LawInput &in, int count, int typ
 }
 
 // The passes of one chunk whose bonds include a type with an inelastic law:
-// vectorised when the chunk has one type (uniform_type > 0) whose laws
-// vectorise, otherwise bond by bond.
+// vectorised when the chunk has one type (uniform_type > 0; bond-slip only
+// while the chunk stays elastic), otherwise bond by bond.
 template <bool DAMPED, bool PERBOND>
 int laws_pass(const LawInput &in, int count, int uniform_type, LawChunk &out)
 {
