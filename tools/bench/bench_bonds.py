@@ -128,6 +128,11 @@ INELASTIC = {
     "mortar_softening_both": "tension 10 gn 10 cohesion 10 friction 0.5 gs 10",
     "mortar_steel": "yield 10 harden 0.05",
     "mortar_bondslip": "bondslip 10 s1 0.1 s2 0.2 s3 0.5",
+    # the same laws with every bond beyond its elastic range (peak and yield
+    # far below the thermal forces, works of separation too large to break):
+    # the laws' full lanes, as near a crack
+    "mortar_softening_damaged": "tension 0.02 gn 1000 cohesion 0.02 friction 0.5 gs 1000",
+    "mortar_steel_yielding": "yield 0.02 harden 0.05",
 }
 for _name, _laws in INELASTIC.items():
     VARIANTS[_name] = ("bond_style      mortar\n"
