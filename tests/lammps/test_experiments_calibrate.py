@@ -3,6 +3,7 @@ the measured property towards its target by the scaling the model obeys."""
 import math
 import sys
 
+import numpy as np
 import pytest
 
 import mortar_testlib as mt
@@ -52,3 +53,65 @@ def test_cohesion_secant_when_fc_responds():
     m1 = meas(27e9, 0.2, 2.5e6, 25e6)            # fc linear in cr: 5 MPa per unit
     new = update(c1, m1, TGT, history=[h0, dict(coef=c1, meas=m1)])
     assert new["cr_c"] == pytest.approx(5.0)
+
+
+# --- interaction range 1.5, softening bonds (issue 12) -------------------
+from calibrate.__main__ import SHAPE, TARGET_SOFT, verdict  # noqa: E402
+from calibrate.tests import curve_metrics, scene_stem  # noqa: E402
+
+SOFT = dict(COEF, kg_c=0.1, kgs_c=1.0, soft_c=1)
+
+
+def soft_meas(**kw):
+    m = dict(E=30e9, nu=0.2, ft=2.6e6, fc=30e6, GF=137.0, fc_ft=30 / 2.6,
+             strain_at_peak=2e-3, secant_ratio=0.6, post13=0.6)
+    m.update(kw)
+    return m
+
+
+def test_fracture_energy_factor_scales_with_gf():
+    # GF ~ kg_c (the work of separation of the bonds a crack cuts)
+    new = update(SOFT, soft_meas(GF=274.0), TARGET_SOFT, history=[])
+    assert new["kg_c"] == pytest.approx(0.05)
+    assert new["kgs_c"] == 1.0 and "note_kgs" not in new      # shape targets met: kept
+
+
+def test_shear_energy_doubled_while_the_curve_is_too_brittle():
+    new = update(SOFT, soft_meas(secant_ratio=0.95, post13=0.1), TARGET_SOFT, history=[])
+    assert new["kgs_c"] == pytest.approx(2.0) and "note_kgs" in new
+    assert "secant_ratio" in new["note_kgs"] and "strain_at_peak" not in new["note_kgs"]
+
+
+def test_verdict_bands_of_issue_12():
+    v = verdict(soft_meas(E=33.5e9, nu=0.21, ft=2.85e6, GF=100.0, fc_ft=9.9,
+                          strain_at_peak=1.5e-3, secant_ratio=0.71, post13=0.5), TARGET_SOFT)
+    assert {k: ok for k, (_, _, ok) in v.items()} == dict(
+        E=False, nu=True, ft=False, GF=False, fc_ft=False, strain_at_peak=True,
+        secant_ratio=False, post13=True)
+    assert set(SHAPE) <= set(v)
+
+
+def test_curve_metrics_on_a_closed_form_curve():
+    # linear to the peak 3 MPa at 1e-3 (E0 3 GPa), then linear softening to 0
+    # at 3e-3: post13 = 1 - 0.3e-3/2e-3 = 0.85, secant ratio 1, and the work
+    # per crack area H x area under the curve = 0.1 m x 3e6 Pa x 3e-3 / 2
+    e = np.linspace(0, 3e-3, 3001)
+    s = np.where(e <= 1e-3, 3.0 * e / 1e-3, 3.0 * (3e-3 - e) / 2e-3)
+    z = np.zeros_like(e)
+    m = curve_metrics(np.column_stack([e, s, z, z, z, 0.1 * e]), H=0.1, W=0.05)
+    assert m["peak_Pa"] == pytest.approx(3e6) and m["strain_at_peak"] == pytest.approx(1e-3)
+    assert m["E0"] == pytest.approx(3e9, rel=1e-6)
+    assert m["secant_ratio"] == pytest.approx(1.0, rel=1e-6)
+    assert m["post13"] == pytest.approx(0.85, rel=1e-4)
+    assert m["work"] == pytest.approx(0.1 * 3e6 * 3e-3 / 2, rel=1e-5)
+    assert m["residual"] == pytest.approx(0.0, abs=1e-9)
+    assert m["dissipated"] == pytest.approx(0.1 * 3e-3 / 0.05)
+
+
+def test_scene_stems():
+    assert scene_stem(False, 1.1) == "specimen"
+    assert scene_stem(True, 1.1) == "specimen.small"
+    assert scene_stem(False, 1.5) == "specimen.r15"
+    assert scene_stem(True, 1.5) == "specimen.small.r15"
+    for stem in ("specimen.r15", "specimen.small.r15"):
+        assert (mt.ROOT / "inputs" / "compression" / f"data.{stem}").exists()

@@ -1,9 +1,14 @@
 """python3 -m calibrate: measure and adjust the concrete bond coefficients.
 
 Each iteration runs the virtual direct tension test and the uniaxial
-compression test (inputs/compression/in.compression, -var packing random)
-with the current coefficients, measures E, nu (affine fit of the elastic
-snapshots), ft and fc (peak stresses), and updates
+compression test (inputs/compression/in.compression, -var packing random,
+-var range R) with the current coefficients, measures E, nu (affine fit of
+the elastic snapshots, stress up to 0.4 x the peak), ft and fc (peak
+stresses), and with --range 1.5 (softening bonds) also the fracture energy
+G_F of the tension test (work of the platens per crack area, f_m[7] as the
+cross-check) and the shape of the compression curve (strain at the peak,
+secant modulus at the peak / initial modulus, stress at 1.3 x the peak
+strain / fc), and updates
 
   vp_c  <- vp_c sqrt(E_target / E)                 (E ~ kn ~ vp^2)
   vs_c  from ks/kn: the affine relation nu(k) = (1 - k)/(3 + k), k = ks/kn,
@@ -12,9 +17,18 @@ snapshots), ft and fc (peak stresses), and updates
   cr_c  <- secant on fc(cr) once two values exist, else cr fc_target/fc,
            clamped to [1, 30]; if fc does not respond to cr (compression
            failure by tension breaks), cr is kept and this is reported
+  kg_c  <- kg_c GF_target / GF                     (GF ~ work of separation
+           of the bonds a crack cuts, G_n = kg_c gf_c dmean)   [softening]
+  kgs_c <- kgs_c x 2 while the compression curve misses one of its shape
+           targets (peak strain, secant ratio, post-peak stress), else kept
+           (G_s = kgs_c gf2_c dmean: the shear energy is what lets the bonds
+           slide before they break; no scaling law is known, so a
+           doubling)                                              [softening]
 
-and writes the result to inputs/materials/calibrated.in (index variables,
-included first by materials.in) and a JSON record of every iteration.
+and writes the result to inputs/materials/calibrated.in (range 1.1) or
+calibrated.r15.in (range 1.5; index variables, included first by
+materials.in) and a JSON record of every iteration (calibration.json,
+calibration.r15.json).
 """
 from __future__ import annotations
 
@@ -28,6 +42,19 @@ from .tests import ROOT, run_test
 
 DEFAULT = dict(vp_c=4000.0, vs_c=2300.0, kt_c=1.0, cr_c=3.0, mu_c=0.3)
 TARGET = dict(E=27.5e9, nu=0.2, ft=2.5e6, fc=30e6)
+# interaction range 1.5 with softening bonds (issue 12): the coefficients
+# add kg_c, kgs_c (soft_c = 1); the targets add the fracture energy and the
+# shape of the compression curve.  E 30 GPa, nu 0.2, ft 2.6 MPa (fctm of
+# C25/30, fib MC2010 Table 5.1-2 / EN 1992-1-1 Table 3.1), GF 137 N/m (fib
+# MC2010 eq. 5.1-9, 73 fcm^0.18 with fcm 33 MPa), fc 30 MPa (fc/ft 11.5).
+DEFAULT_SOFT = dict(vp_c=3066.0, vs_c=2190.0, kt_c=0.403, cr_c=3.5, mu_c=0.3, kg_c=0.08,
+                    kgs_c=1.0, soft_c=1)
+TARGET_SOFT = dict(E=30e9, nu=0.2, ft=2.6e6, fc=30e6, GF=137.0)
+# bands of issue 12: |value - target| <= tol, or a bound
+TOL = dict(E=3e9, nu=0.02, ft=0.2e6, GF=30.0)
+BOUNDS = dict(fc_ft=(">=", 10.0), strain_at_peak=(">=", 1.5e-3), secant_ratio=("<=", 0.7),
+              post13=(">=", 0.5))
+SHAPE = ("strain_at_peak", "secant_ratio", "post13")
 
 
 def nu_affine(k):
@@ -39,21 +66,50 @@ def k_for_nu(nu):
     return (1.0 - 3.0 * nu) / (1.0 + nu)
 
 
-def measure(coef, small, np_, ft_target):
+def measure(coef, small, np_, ft_target, range_=1.1, rate=0.2, wpost=3e-4):
+    """One tension and one compression test; wpost (m) is the crack opening
+    the tension test follows after its failure (range 1.5: the softening
+    tail of G_F; linear softening of a 137 N/m, 2.6 MPa crack ends at
+    2 GF/ft = 0.105 mm)."""
     var = {k: repr(float(v)) for k, v in coef.items()}
     var["ft_c"] = repr(float(ft_target))
+    soft = coef.get("soft_c", 0) > 0
     t0 = time.time()
-    ten = run_test("tension", var, small=small, np_=np_)
+    ten = run_test("tension", var, small=small, np_=np_, range_=range_, rate=rate,
+                   wpost=wpost if soft else None)
     t1 = time.time()
-    com = run_test("compression", var, small=small, np_=np_)
+    com = run_test("compression", dict(var, epost=2e-4) if soft else var, small=small, np_=np_,
+                   range_=range_, rate=rate)
     t2 = time.time()
-    return dict(E=0.5 * (ten["E"] + com["E"]), E_tension=ten["E"], E_compression=com["E"],
-                nu=com["nu"], nu_tension=ten["nu"], ft=ten["peak_Pa"], fc=com["peak_Pa"],
-                fc_first_break=com["first_break_stress"],
-                compression_broken=dict(total=com["broken"], tension=com["tension"],
-                                        shear=com["shear"]),
-                seconds=dict(tension=round(t1 - t0, 1), compression=round(t2 - t1, 1)),
-                dirs=[ten["dir"], com["dir"]])
+    m = dict(E=0.5 * (ten["E"] + com["E"]), E_tension=ten["E"], E_compression=com["E"],
+             nu=com["nu"], nu_tension=ten["nu"], ft=ten["peak_Pa"], fc=com["peak_Pa"],
+             fc_first_break=com["first_break_stress"],
+             compression_broken=dict(total=com["broken"], tension=com["tension"],
+                                     shear=com["shear"]),
+             seconds=dict(tension=round(t1 - t0, 1), compression=round(t2 - t1, 1)),
+             dirs=[ten["dir"], com["dir"]])
+    m["fc_ft"] = m["fc"] / m["ft"]
+    for k in ("strain_at_peak", "E0", "secant_ratio", "post13"):
+        m[k] = com[k]
+    m["GF"] = ten["work"]
+    m["GF_dissipated"] = ten.get("dissipated", float("nan"))
+    m["tension_residual"] = ten["residual"]
+    m["tension_strain_at_peak"] = ten["strain_at_peak"]
+    m["tension_broken"] = dict(total=ten["broken"], tension=ten["tension"], shear=ten["shear"])
+    return m
+
+
+def verdict(m, tgt):
+    """{name: (value, target text, reached)} for the targets of issue 12."""
+    out = {}
+    for k, tol in TOL.items():
+        if k in tgt and k in m:
+            out[k] = (m[k], f"{tgt[k]:.4g} +- {tol:.3g}", abs(m[k] - tgt[k]) <= tol)
+    for k, (op, b) in BOUNDS.items():
+        if k in m:
+            ok = m[k] >= b if op == ">=" else m[k] <= b
+            out[k] = (m[k], f"{op} {b:g}", bool(ok))
+    return out
 
 
 def update(coef, m, tgt, history):
@@ -85,6 +141,13 @@ def update(coef, m, tgt, history):
     else:
         new["cr_c"] = coef["cr_c"] * tgt["fc"] / fc_kt
     new["cr_c"] = min(max(new["cr_c"], 1.0), 30.0)
+    if "kg_c" in coef and "GF" in tgt and m.get("GF", 0) > 0:
+        new["kg_c"] = coef["kg_c"] * tgt["GF"] / m["GF"]
+    if "kgs_c" in coef and all(k in m for k in SHAPE):
+        missed = [k for k in SHAPE if not verdict(m, tgt)[k][2]]
+        if missed:
+            new["kgs_c"] = min(coef["kgs_c"] * 2.0, 50.0)
+            new["note_kgs"] = f"compression shape misses {missed}: kgs_c doubled"
     return new
 
 
@@ -97,7 +160,13 @@ def write_include(path, coef, meas, tgt, small, history):
              "# reached : " + ", ".join(f"{k} {meas[k]:.4g}" for k in tgt),
              f"# (best of the iterations; compression breaks {meas['compression_broken']})",
              f"# iterations: {len(history)}"]
-    for k in ("vp_c", "vs_c", "kt_c", "cr_c", "mu_c"):
+    if "GF" in meas:
+        v = verdict(meas, tgt)
+        lines.append("# issue 12 targets: " + "; ".join(
+            f"{k} {val:.4g} ({t}: {'reached' if ok else 'MISSED'})" for k, (val, t, ok) in v.items()))
+    for k in coef:
+        if k.startswith("note"):
+            continue
         lines.append(f"variable {k:5s} index {coef[k]:.6g}")
     Path(path).write_text("\n".join(lines) + "\n")
 
@@ -114,26 +183,55 @@ def main(argv=None):
     ap.add_argument("--start", nargs="*", default=[], metavar="KEY=VALUE",
                     help="starting coefficients vp_c vs_c kt_c cr_c mu_c")
     ap.add_argument("--measure-only", action="store_true", help="measure, do not adjust")
-    ap.add_argument("--write", default=str(ROOT / "inputs" / "materials" / "calibrated.in"))
-    ap.add_argument("--record", default=str(ROOT / "inputs" / "materials" / "calibration.json"))
+    ap.add_argument("--range", type=float, default=1.1,
+                    help="interaction range of the specimen: 1.1 (data.specimen, brittle bonds) "
+                         "or 1.5 (data.specimen.r15, softening bonds, the targets of issue 12)")
+    ap.add_argument("--rate", type=float, default=None,
+                    help="strain rate (1/s) of both tests; default 0.2 (range 1.1), 0.1 (1.5: "
+                         "quasi-static within 3 %%, docs/materials.md)")
+    ap.add_argument("--wpost", type=float, default=3e-4,
+                    help="crack opening (m) the tension test follows after its failure (G_F)")
+    ap.add_argument("--write", default=None, help="default inputs/materials/calibrated[.r15].in")
+    ap.add_argument("--record", default=None,
+                    help="default inputs/materials/calibration[.r15].json")
     args = ap.parse_args(argv)
-    tgt = dict(TARGET)
+    soft = abs(args.range - 1.1) > 1e-9
+    sfx = f".r{round(10 * args.range)}" if soft else ""
+    mat = ROOT / "inputs" / "materials"
+    write = args.write or str(mat / f"calibrated{sfx}.in")
+    record = args.record or str(mat / f"calibration{sfx}.json")
+    rate = args.rate if args.rate is not None else (0.1 if soft else 0.2)
+    tgt = dict(TARGET_SOFT if soft else TARGET)
     for kv in args.target:
         k, v = kv.split("=")
         tgt[k] = float(v)
-    coef = dict(DEFAULT)
+    base = DEFAULT_SOFT if soft else DEFAULT
+    coef = dict(base)
     for kv in args.start:
         k, v = kv.split("=")
         coef[k] = float(v)
     history = []
     n = 1 if args.measure_only else args.iter + 1
     for it in range(n):
-        m = measure({k: coef[k] for k in DEFAULT}, args.small, args.np, tgt["ft"])
+        m = measure({k: coef[k] for k in base}, args.small, args.np, tgt["ft"], range_=args.range,
+                    rate=rate, wpost=args.wpost)
         history.append(dict(iteration=it, coef=dict(coef), meas=m))
-        print(f"iteration {it}: " + ", ".join(f"{k} {coef[k]:.4g}" for k in DEFAULT) + " -> " +
+        print(f"iteration {it}: " + ", ".join(f"{k} {coef[k]:.4g}" for k in base) + " -> " +
               f"E {m['E'] / 1e9:.2f} GPa, nu {m['nu']:.3f}, ft {m['ft'] / 1e6:.2f} MPa, "
               f"fc {m['fc'] / 1e6:.2f} MPa (first break {m['fc_first_break'] / 1e6:.2f} MPa; "
               f"breaks {m['compression_broken']}), {m['seconds']}", flush=True)
+        if soft:
+            v = verdict(m, tgt)
+            history[-1]["verdict"] = {k: dict(value=val, target=t, reached=ok)
+                                      for k, (val, t, ok) in v.items()}
+            print("  " + "; ".join(f"{k} {val:.4g} ({t}: {'ok' if ok else 'MISSED'})"
+                                   for k, (val, t, ok) in v.items()) +
+                  f"; GF from f_m[7] {m['GF_dissipated']:.4g} J/m^2, tension residual "
+                  f"{m['tension_residual']:.3f}", flush=True)
+        # the record after every iteration (a long calibration may be stopped)
+        Path(record).write_text(json.dumps(dict(target=tgt, small=args.small, range=args.range,
+                                                rate=rate, wpost=args.wpost, history=history),
+                                           indent=1, default=float))
         if it < n - 1:
             new = update(coef, m, tgt, history)
             for k in [k for k in new if k.startswith("note")]:
@@ -142,15 +240,21 @@ def main(argv=None):
             coef = new
     def err(h):
         return sum(((h["meas"][k] - tgt[k]) / tgt[k]) ** 2 for k in tgt)
-    # the last iteration (E, nu, ft converge; fc may not respond, see the notes)
+    # the last iteration (E, nu, ft converge; fc may not respond, see the notes);
+    # with the targets of issue 12: the iteration that misses the fewest
+    # targets, the last of those
     best = history[-1]
+    if soft:
+        best = min(reversed(history), key=lambda h: sum(not v["reached"]
+                                                        for v in h["verdict"].values()))
     print(f"best: iteration {best['iteration']}")
     if not args.measure_only:
-        write_include(args.write, best["coef"], best["meas"], tgt, args.small, history)
-        print(f"wrote {args.write}")
-    Path(args.record).write_text(json.dumps(dict(target=tgt, small=args.small,
-                                                 history=history), indent=1, default=float))
-    print(f"wrote {args.record}")
+        write_include(write, best["coef"], best["meas"], tgt, args.small, history)
+        print(f"wrote {write}")
+    Path(record).write_text(json.dumps(dict(target=tgt, small=args.small, range=args.range,
+                                            rate=rate, wpost=args.wpost, history=history),
+                                       indent=1, default=float))
+    print(f"wrote {record}")
 
 
 if __name__ == "__main__":

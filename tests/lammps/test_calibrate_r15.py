@@ -1,0 +1,71 @@
+"""Concrete at interaction range 1.5 with softening bonds (issue 12): the
+r15 specimens and their material, on the small specimen (1 rank).
+
+* the deck picks the data file and the calibration by -var range: range 1.1
+  keeps data.specimen.small and the brittle calibrated.in (no gn/gs), range
+  1.5 reads data.specimen.small.r15 and calibrated.r15.in, whose bond
+  type 1 softens with G_n = kg_c gf_c dmean and G_s = kgs_c rII_c gf_c
+  dmean (inputs/materials/materials.in, docs/materials.md);
+* the direct tension test of tools/calibrate on the small r15 specimen:
+  the tensile strength, the fracture energy (work of the platens per crack
+  area) and the bonds' own dissipation f_m[7] inside documented bands.
+"""
+import re
+import sys
+
+import pytest
+
+import experiments_common as ec
+import mortar_testlib as mt
+
+sys.path.insert(0, str(mt.ROOT / "tools"))
+from calibrate.tests import run_test, scene_include  # noqa: E402
+
+
+def index_vars(path):
+    return {m.group(1): float(m.group(2)) for m in re.finditer(
+        r"^variable\s+(\w+)\s+index\s+(\S+)", path.read_text(), re.M)}
+
+
+@pytest.mark.parametrize("range_", [1.1, 1.5])
+def test_range_picks_data_and_calibration(tmp_path, range_):
+    # a few hundred steps of compression: enough for the set-up's printout
+    run = ec.run_deck("compression", tmp_path, np_=1, packing="random", range=range_,
+                      emax=2e-5, estage=1e-5, epost=1e-5)
+    s = scene_include(True, range_)
+    assert f"{int(s['nbonds'])} intact bonds" in run.log
+    soft = re.search(r"materials: concrete softens: G_n (\S+) J/m per bond.*G_s (\S+) J/m", run.log)
+    if range_ == 1.1:
+        assert soft is None and " gn " not in run.log
+        return
+    assert soft, "range 1.5: bond type 1 must soften"
+    mat = index_vars(mt.ROOT / "inputs" / "materials" / "materials.in")
+    cal = index_vars(mt.ROOT / "inputs" / "materials" / "calibrated.r15.in")
+    v = dict(mat, **cal)
+    assert v["soft_c"] == 1
+    assert float(soft.group(1)) == pytest.approx(v["kg_c"] * v["gf_c"] * s["dmean"], rel=1e-9)
+    assert float(soft.group(2)) == pytest.approx(
+        v["kgs_c"] * v["rII_c"] * v["gf_c"] * s["dmean"], rel=1e-9)
+
+
+@pytest.fixture(scope="module")
+def tension(tmp_path_factory):
+    wd = tmp_path_factory.mktemp("tension_r15")
+    return run_test("tension", {}, small=True, np_=1, keep=wd, range_=1.5, rate=0.1, wpost=3e-4)
+
+
+def test_tension_strength_and_fracture_energy(tension):
+    # bands: the small specimen with the coefficients calibrated on the
+    # default one (docs/materials.md, "Concrete at interaction range 1.5":
+    # small specimen ft and GF as measured there, +-15 %)
+    t = tension
+    print(f"small r15 tension: ft {t['peak_Pa'] / 1e6:.3f} MPa, GF {t['work']:.1f} J/m^2, "
+          f"f_m[7]/W {t['dissipated']:.1f} J/m^2, residual {t['residual']:.4f}, "
+          f"E {t['E'] / 1e9:.2f} GPa")
+    assert SMALL_FT * 0.85 < t["peak_Pa"] < SMALL_FT * 1.15
+    assert SMALL_GF * 0.85 < t["work"] < SMALL_GF * 1.15
+    # the crack is through: the stress is back near 0 (the work is complete)
+    assert t["residual"] < 0.02
+    # the bonds dissipate part of the platens' work (the rest: dashpots,
+    # contacts, kinetic energy of the pieces), never more
+    assert 0.3 * t["work"] < t["dissipated"] < t["work"]
