@@ -27,7 +27,7 @@ set(MORTAR_SLOW_TESTS
     # the seed's experiments (small decks)
     lammps.test_experiments_compression lammps.test_experiments_frame
     lammps.test_experiments_rc_wall lammps.test_experiments_scenes
-    lammps.test_experiments_wall
+    lammps.test_experiments_wall lammps.test_calibrate_r15   # the r15 tension test (~30 s)
     liggghts.test_compression            # the compression experiment in both engines
     # closed-form verification and hard cases (docs/verification.md): longer
     # runs; a change of the law also shows in the quick reference tests

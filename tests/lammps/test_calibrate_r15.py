@@ -22,9 +22,14 @@ sys.path.insert(0, str(mt.ROOT / "tools"))
 from calibrate.tests import run_test, scene_include  # noqa: E402
 
 
+# the small r15 specimen with calibrated.r15.in, measured (tools/calibrate.tests.run_test, 1 rank, 0.1 /s)
+SMALL_FT = 2.286e6     # Pa (default specimen: 2.50 MPa)
+SMALL_GF = 56.2        # J/m^2 (default specimen: 117.8; a size effect, docs/materials.md)
+
+
 def index_vars(path):
     return {m.group(1): float(m.group(2)) for m in re.finditer(
-        r"^variable\s+(\w+)\s+index\s+(\S+)", path.read_text(), re.M)}
+        r"^variable\s+(\w+)\s+index\s+([-+0-9.eE]+)\s", path.read_text(), re.M)}
 
 
 @pytest.mark.parametrize("range_", [1.1, 1.5])
@@ -33,10 +38,11 @@ def test_range_picks_data_and_calibration(tmp_path, range_):
     run = ec.run_deck("compression", tmp_path, np_=1, packing="random", range=range_,
                       emax=2e-5, estage=1e-5, epost=1e-5)
     s = scene_include(True, range_)
-    assert f"{int(s['nbonds'])} intact bonds" in run.log
-    soft = re.search(r"materials: concrete softens: G_n (\S+) J/m per bond.*G_s (\S+) J/m", run.log)
+    assert re.search(rf"^\s+{int(s['nbonds'])} bonds$", run.log, re.M)   # read_data: the right file
+    soft = re.search(r"^materials: concrete softens: G_n ([-+0-9.eE]+) J/m per bond.*G_s ([-+0-9.eE]+) J/m",
+                     run.log, re.M)
     if range_ == 1.1:
-        assert soft is None and " gn " not in run.log
+        assert soft is None and re.search(r"^materials: concrete Ft [0-9]", run.log, re.M)
         return
     assert soft, "range 1.5: bond type 1 must soften"
     mat = index_vars(mt.ROOT / "inputs" / "materials" / "materials.in")
