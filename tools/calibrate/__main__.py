@@ -168,6 +168,9 @@ def write_include(path, coef, meas, tgt, small, history):
         if k.startswith("note"):
             continue
         lines.append(f"variable {k:5s} index {coef[k]:.6g}")
+    # the bond tension is kt_c x dmean x ft_c: the tests ran with the target
+    # ft, so a deck reproduces them only with it
+    lines.append(f"variable ft_c  index {tgt['ft']:.6g}")
     Path(path).write_text("\n".join(lines) + "\n")
 
 
