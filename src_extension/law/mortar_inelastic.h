@@ -505,33 +505,14 @@ MORTAR_INLINE LawPart shear_elastic_of(const Laws &laws, const Springs &k, const
     const BondSlip &p = laws.slip;
     const double slip = std::fabs(us);
     const double bound = p.fmax * (slip / p.s1) * (1.0 - 1e-12);
-    elastic = (slip <= p.s1) & (slip <= p.s2) & (p.alpha >= 0.0) & (p.alpha <= 1.0) &
-              (std::fabs(out.force) <= bound);
+    // (s1 <= s2 and 0 < alpha <= 1 hold: parse_bond_coeff checks them)
+    elastic = (slip <= p.s1) & (std::fabs(out.force) <= bound);
   } else {
     elastic = 1;
   }
   return out;
 }
 
-inline LawPart normal_part(const Laws &laws, const Springs &k, const Strength &s, double d,
-                           double r0, InelasticState &h)
-{
-  switch (laws.normal) {
-    case NormalLaw::softening: return normal_part_of<NormalLaw::softening>(laws, k, s, d, r0, h);
-    case NormalLaw::steel: return normal_part_of<NormalLaw::steel>(laws, k, s, d, r0, h);
-    default: return normal_part_of<NormalLaw::brittle>(laws, k, s, d, r0, h);
-  }
-}
-
-inline LawPart shear_part(const Laws &laws, const Springs &k, const Strength &s, double us,
-                          double fn, InelasticState &h)
-{
-  switch (laws.shear) {
-    case ShearLaw::softening: return shear_part_of<ShearLaw::softening>(laws, k, s, us, fn, h);
-    case ShearLaw::bond_slip: return shear_part_of<ShearLaw::bond_slip>(laws, k, s, us, fn, h);
-    default: return shear_part_of<ShearLaw::brittle>(laws, k, s, us, fn, h);
-  }
-}
 
 // One step of a bond under the laws N and S (the brittle parts as in
 // evaluate_at, and bit for bit the same when both parts are brittle). `h`
@@ -631,6 +612,24 @@ inline auto dispatch_laws(const Laws &laws, F f)
   if (laws.normal == NormalLaw::softening) return with_normal(NormalTag<NormalLaw::softening>());
   if (laws.normal == NormalLaw::steel) return with_normal(NormalTag<NormalLaw::steel>());
   return with_normal(NormalTag<NormalLaw::brittle>());
+}
+
+// One part with its law chosen at run time (the unit tests drive the parts
+// alone; the engines pick the laws once per chunk with dispatch_laws).
+inline LawPart normal_part(const Laws &laws, const Springs &k, const Strength &s, double d,
+                           double r0, InelasticState &h)
+{
+  return dispatch_laws(laws, [&](auto normal, auto) {
+    return normal_part_of<decltype(normal)::value>(laws, k, s, d, r0, h);
+  });
+}
+
+inline LawPart shear_part(const Laws &laws, const Springs &k, const Strength &s, double us,
+                          double fn, InelasticState &h)
+{
+  return dispatch_laws(laws, [&](auto, auto shear) {
+    return shear_part_of<decltype(shear)::value>(laws, k, s, us, fn, h);
+  });
 }
 
 // One step of a bond with the laws chosen at run time (laws.normal, laws.shear).
