@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # One-command set-up on Debian 12 (bookworm) or 13 (trixie), as root:
-#   bash tools/setup.sh        install, build, install the programs, run the default job (compression test)
+#   bash tools/setup.sh        install, build, install the programs, run the default job (compression
+#                              test of the calibrated concrete: prints E, nu, fc, the peak strain; figure)
 #   bash tools/setup.sh test   install, build, install the programs, run every test (ctest)
 # MORTAR_BUILD_DIR (build/), MORTAR_JOBS (2), MORTAR_PREFIX (/usr/local),
 # MORTAR_INSTALL=0 (do not install the programs and the Python tools).
@@ -32,9 +33,15 @@ fi
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS=1
 case "$what" in
   run)
+    # the calibrated concrete: random packing, bonds to near neighbours
+    # (interaction range 1.5), softening bonds (inputs/materials/calibrated.r15.in)
     mkdir -p "$ROOT/out/compression"
     cd "$ROOT/out/compression"
-    mpirun --oversubscribe -np "$JOBS" "$BUILD/lmp-mortar" -in "$ROOT/inputs/compression/in.compression"
+    mpirun --oversubscribe -np "$JOBS" "$BUILD/lmp-mortar" -in "$ROOT/inputs/compression/in.compression" \
+        -var packing random -var range 1.5 -var sdir "$ROOT/inputs/compression"
+    # E, nu, fc, the strain at the peak and the stress-strain figure
+    PYTHONPATH="$ROOT/tools" /usr/bin/python3 -m mortar_analysis material "$ROOT/out/compression" \
+        --json "$ROOT/out/compression/material.json"
     echo "setup: outputs of the compression test are in $ROOT/out/compression"
     ;;
   test)

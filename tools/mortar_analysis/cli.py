@@ -7,19 +7,19 @@ from typing import Sequence
 
 from .errors import AnalysisError
 
-SUBCOMMANDS = ("figures", "cracks", "fragments", "curve", "movie", "summary")
+SUBCOMMANDS = ("figures", "cracks", "fragments", "curve", "material", "movie", "summary")
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from .commands import common, cracks, curve, figures, fragments, movie, summary
+    from .commands import common, cracks, curve, figures, fragments, material, movie, summary
     parser = argparse.ArgumentParser(
         prog="python3 -m mortar_analysis",
         description="Analysis of runs of the LAMMPS mortar extension: stage figures, crack "
-        "statistics, fragments, load curves, movies. See docs/analysis.md.")
+        "statistics, fragments, load curves, material properties, movies. See docs/analysis.md.")
     sub = parser.add_subparsers(dest="command", metavar="SUBCOMMAND")
     sub.required = True
     parents = [common.input_parser()]
-    for mod in (figures, cracks, fragments, curve, movie, summary):
+    for mod in (figures, cracks, fragments, curve, material, movie, summary):
         mod.add_parser(sub, parents)
     return parser
 
