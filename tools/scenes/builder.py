@@ -165,12 +165,30 @@ def build(name, small=False, seed=1, psd=None, packing="random", tol=0.1, overri
     v = dict(sd.vars)
     v.update(dmin=st["dmin"], dmax=st["dmax"], dmean=st["dmean"], phi=st["phi_region"],
              natoms=st["atoms"], nbonds=st["bonds"], xlo=xlo, xhi=xhi, ylo=ylo, yhi=yhi)
+    if sd.pinned is not None:
+        # interface bonds per bar disc (materials.in: the bar surface one
+        # interface bond stands for, A_b = 2 db x 1 m / nif)
+        v["nif"] = interface_bonds_per_bar_disc(atype, bonds)
     if packing == "random" and abs(tol - DEFAULT_TOL) > 1e-12:
         # interaction range (only when not the default, so that the shipped
         # includes stay what the builder writes): inputs/materials/scene.in
         # widens the ghost cutoff for the longer bonds
         v["range"] = 1.0 + float(tol)
     return Assembly(name, x, r, atype, block, bonds, box, st, v, sd.notes)
+
+
+def interface_bonds_per_bar_disc(atype: np.ndarray, bonds: np.ndarray) -> float:
+    """Steel-concrete interface bonds (type 5) per bar disc that has any:
+    atype the atom types (0-based rows), bonds (M, 3) i, j (0-based), type."""
+    b = np.asarray(bonds)
+    if len(b) == 0:
+        return 0.0
+    iface = b[b[:, 2] == sc.BT["steelcon"]]
+    if len(iface) == 0:
+        return 0.0
+    ends = iface[:, :2].ravel()
+    steel = np.unique(ends[np.asarray(atype)[ends] == sc.AT["steel"]])
+    return float(len(iface) / len(steel))
 
 
 def _min_gap(x, r):

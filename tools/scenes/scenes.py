@@ -104,11 +104,17 @@ DEFAULTS = {
     "rc_wall_short": dict(W=1.0, H=0.8, hbase=0.10, ext=0.10, hbeam=0.10, db=0.02, xb=0.5,
                           anchor=0.07, top=0.5, psd="fuller:15e-3,30e-3",
                           psd_small="fuller:20e-3,40e-3", db_small=0.025),
+    # virtual test of the masonry joints (tools/calibrate joints): two
+    # blocks W x hbk, one bed joint between them, glued to a fixed base
+    # and to a loading platen
+    "couplet": dict(W=0.5, hbk=0.10, tp=0.03, psd="fuller:15e-3,30e-3",
+                    psd_small="fuller:15e-3,30e-3"),
 }
 
 # the deck each scene belongs to
 DECK_OF = {"specimen": "compression", "frame": "frame", "wall": "wall",
-           "wall_frame": "wall_frame", "rc_wall": "rc_wall", "rc_wall_short": "rc_wall_short"}
+           "wall_frame": "wall_frame", "rc_wall": "rc_wall", "rc_wall_short": "rc_wall_short",
+           "couplet": "materials/virtual"}
 
 
 def params(name, small=False, overrides=None):
@@ -195,6 +201,20 @@ def scene_def(name, small=False, overrides=None):
                         notes="the masonry wall inside a strong concrete frame: columns "
                               "(type 4) and beam (type 3, loaded) with strong bonds (type 3), "
                               "mortar joints (type 2) between wall and frame")
+    if name == "couplet":
+        W, hbk, tp = p["W"], p["hbk"], p["tp"]
+        H = 2 * hbk
+        regions = [Rect("base", 0, W, -tp, 0, b),
+                   Rect("couplet", 0, W, 0, H, c),
+                   Rect("platen", 0, W, H, H + tp, ld)]
+        rule = _masonry_rule({(c, b): BT["glue"], (c, ld): BT["glue"], (b, b): BT["glue"],
+                              (ld, ld): BT["glue"]})
+        return SceneDef(name, regions, (0, W, -tp, H + tp), p["psd"], rule,
+                        blocks=lambda x, y: 1 + (y >= hbk).astype(int),
+                        vars=dict(W=W, H=H, hbk=hbk, tp=tp),
+                        notes="masonry couplet: two blocks W x hbk (concrete bonds, type 1) "
+                              "joined by one bed joint (type 2) at y = hbk, glued (type 6) "
+                              "to a fixed base (type 2 atoms) and a loading platen (type 3)")
     if name in ("rc_wall", "rc_wall_short"):
         W, H, hbase, ext, hbeam, db, xb, anchor, top = (
             p[k] for k in ("W", "H", "hbase", "ext", "hbeam", "db", "xb", "anchor", "top"))

@@ -1,0 +1,236 @@
+"""Virtual tests of the steel, the steel-concrete interface and the masonry
+joints (issue 12, part 2): geometries, runs of the decks of
+inputs/materials/virtual/ and the measures taken from their curves.
+
+  steel      in.steel on a chain of bar discs (data.bar): fy (intersection
+             of the elastic and the hardening line fits), ft = peak stress,
+             ft/fy, the strain at rupture (last point before the break)
+  interface  in.pullout (data.pullout): mean bond stress (force on the
+             fixed block / bar surface 2 Lb x 1 m) against the slip, read
+             at the points of the MC2010 curve
+  joints     in.couplet (data.couplet, tools/scenes build couplet): tensile
+             strength of the joint and of the blocks (joint bonds as
+             concrete bonds), shear strength at precompressions, the
+             Mohr-Coulomb fit tau = c + mu sigma
+
+The closed-form targets these are compared with are in targets_*().
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from .tests import ROOT, mt  # (mortar_testlib: run_lammps; tools/ on sys.path)
+from scenes import builder  # noqa: E402
+from scenes import scenes as sc  # noqa: E402
+
+VDIR = ROOT / "inputs" / "materials" / "virtual"
+DB = 0.02          # m, bar diameter of the rc_wall scenes (tools/scenes DEFAULTS)
+NBAR = 11          # discs of the steel test bar: 10 bonds, 0.2 m
+NEMB = 5           # embedded bar discs of the pull-out test: Lb = 5 db (RILEM RC6 bonded length)
+
+
+# ---------------------------------------------------------------------------
+# geometries (deterministic, regular): written like tools/scenes files
+
+
+def _assembly(name, x, r, atype, bonds, vars_, notes):
+    x = np.asarray(x, float)
+    r = np.asarray(r, float)
+    atype = np.asarray(atype, int)
+    bonds = np.asarray(bonds, int).reshape(-1, 3)
+    dm = 2 * float(r.max())
+    box = (x[:, 0].min() - 2 * dm, x[:, 0].max() + 2 * dm, x[:, 1].min() - 2 * dm,
+           x[:, 1].max() + 2 * dm, -0.5 * dm, 0.5 * dm)
+    st = dict(scene=name, atoms=int(len(x)), bonds=int(len(bonds)), dmin=float(2 * r.min()),
+              dmax=dm, dmean=float(np.mean(2 * r)))
+    for t in range(1, sc.N_ATOM_TYPES + 1):
+        st[f"atoms_type{t}"] = int(np.sum(atype == t))
+    for t in range(1, sc.N_BOND_TYPES + 1):
+        st[f"bonds_type{t}"] = int(np.sum(bonds[:, 2] == t))
+    v = dict(vars_)
+    v.update(dmin=st["dmin"], dmax=st["dmax"], dmean=st["dmean"], natoms=st["atoms"],
+             nbonds=st["bonds"])
+    return builder.Assembly(name, x, r, atype, np.zeros(len(x), int), bonds, box, st, v, notes)
+
+
+def bar_assembly(nbar: int = NBAR, db: float = DB) -> builder.Assembly:
+    """A straight vertical chain of nbar touching steel discs of diameter
+    db, steel bonds (type 4) between neighbours."""
+    if nbar < 3:
+        raise ValueError(f"the steel test bar needs at least 3 discs, not {nbar}")
+    if not db > 0:
+        raise ValueError(f"bar diameter must be > 0, not {db}")
+    y = db * np.arange(nbar)
+    x = np.column_stack([np.zeros(nbar), y])
+    bonds = [(k, k + 1, sc.BT["steel"]) for k in range(nbar - 1)]
+    return _assembly("bar", x, np.full(nbar, 0.5 * db), np.full(nbar, sc.AT["steel"]), bonds,
+                     dict(db=db, nbar=nbar),
+                     "steel test bar: a chain of nbar steel discs (type 5) of diameter db, "
+                     "steel bonds (type 4)")
+
+
+def pullout_assembly(nemb: int = NEMB, db: float = DB) -> builder.Assembly:
+    """A bar of nemb + 1 steel discs (diameter db) along y; the lower nemb
+    each have a concrete disc of the same diameter on either side (x = +-db,
+    the block, held fixed by the deck) with one interface bond (type 5) to
+    it; concrete discs bonded to their vertical neighbours (type 1); bar
+    discs by steel bonds (type 4).  The last bar disc sticks out of the
+    block (loaded end)."""
+    if nemb < 1:
+        raise ValueError(f"the pull-out test needs at least 1 embedded bar disc, not {nemb}")
+    if not db > 0:
+        raise ValueError(f"bar diameter must be > 0, not {db}")
+    nb = nemb + 1
+    xs, types, bonds = [], [], []
+    for k in range(nb):
+        xs.append((0.0, k * db))
+        types.append(sc.AT["steel"])
+    for k in range(nb - 1):
+        bonds.append((k, k + 1, sc.BT["steel"]))
+    for side in (-1.0, 1.0):
+        first = len(xs)
+        for k in range(nemb):
+            xs.append((side * db, k * db))
+            types.append(sc.AT["concrete"])
+            bonds.append((k, len(xs) - 1, sc.BT["steelcon"]))
+            if k > 0:
+                bonds.append((len(xs) - 2, len(xs) - 1, sc.BT["concrete"]))
+        assert len(xs) - first == nemb
+    types = np.array(types)
+    bonds = np.array(bonds)
+    nif = builder.interface_bonds_per_bar_disc(types, bonds)
+    return _assembly("pullout", xs, np.full(len(xs), 0.5 * db), types, bonds,
+                     dict(db=db, nemb=nemb, nif=nif),
+                     "pull-out test: a bar of nemb + 1 steel discs, the lower nemb with one "
+                     "concrete disc on each side (interface bonds type 5), the block held fixed")
+
+
+def write_geometries(outdir: Path = VDIR) -> list[Path]:
+    """data.bar / bar.scene.in and data.pullout / pullout.scene.in."""
+    out = []
+    for a in (bar_assembly(), pullout_assembly()):
+        data, inc = builder.write(a, outdir, a.name, "python3 -m calibrate geometry")
+        out += [data, inc]
+    return out
+
+
+# ---------------------------------------------------------------------------
+# targets in closed form
+
+
+def targets_steel(fy=500e6, k=1.08, eu=0.05, E=200e9) -> dict:
+    """B500B (EN 1992-1-1 Annex C): fy, ft/fy, rupture strain; the hardening
+    slope h = (k - 1) ey/(eu - ey) of materials.in."""
+    ey = fy / E
+    return dict(fy=fy, ft_fy=k, eu=eu, E=E, ft=k * fy, harden=(k - 1) * ey / (eu - ey))
+
+
+def mc2010_tau(s, fcm=33.0, s1=1e-3, s2=2e-3, s3=10e-3, rf=0.4, alpha=0.4):
+    """fib MC2010 eq. 6.1-5 to 6.1-8, Table 6.1-1 (good bond, pull-out):
+    bond stress (Pa) at the slips s (m)."""
+    s = np.abs(np.asarray(s, float))
+    tmax = 2.5e6 * math.sqrt(fcm)
+    tf = rf * tmax
+    return np.where(s <= s1, tmax * (s / s1) ** alpha,
+                    np.where(s <= s2, tmax,
+                             np.where(s <= s3, tmax - (tmax - tf) * (s - s2) / (s3 - s2), tf)))
+
+
+def targets_interface(fcm=33.0, s1=1e-3, s2=2e-3, s3=10e-3, rf=0.4) -> dict:
+    tmax = 2.5e6 * math.sqrt(fcm)
+    return dict(tau_max=tmax, tau_f=rf * tmax, s1=s1, s2=s2, s3=s3, fcm=fcm)
+
+
+# ---------------------------------------------------------------------------
+# runs
+
+
+def run_deck(deck, wd, variables=None, np_=1, timeout=1800, files=None):
+    """Run inputs/materials/virtual/<deck> in wd (sdir = VDIR)."""
+    var = dict(sdir=VDIR)
+    var.update(variables or {})
+    return mt.run_lammps((VDIR / deck).read_text(), wd, np_=np_, variables=var,
+                         timeout=timeout, name=deck, files=files)
+
+
+def read_curve(path) -> np.ndarray:
+    rows = [ln.split() for ln in Path(path).read_text().splitlines()
+            if ln.strip() and not ln.startswith("#")]
+    return np.array(rows, dtype=float)
+
+
+def measure_steel(curve: np.ndarray, E: float, fy_guess: float) -> dict:
+    """curve: strain, stress (Pa), broken, inelastic.  fy = the stress at
+    the intersection of the elastic line (least squares through the origin
+    on the points below 0.8 fy_guess) and the hardening line (least squares
+    on the points between 2 and 0.9 x the rupture strain, or 10 ey);
+    ft = the peak stress; eu = the strain of the last point before the
+    first break."""
+    e, s, broken = curve[:, 0], curve[:, 1], curve[:, 2]
+    brk = np.nonzero(broken > 0)[0]
+    if len(brk) == 0:
+        raise RuntimeError("the steel test bar did not rupture (raise emax)")
+    pre = slice(0, brk[0])
+    e0, s0 = e[pre], s[pre]
+    eu = float(e0[-1])
+    el = (s0 > 0) & (s0 < 0.8 * fy_guess)
+    if el.sum() < 3:
+        raise RuntimeError("fewer than 3 elastic points on the steel curve (lower nprint)")
+    Em = float(np.sum(e0[el] * s0[el]) / np.sum(e0[el] ** 2))
+    ey = fy_guess / E
+    hz = (e0 > max(2 * ey, 0.1 * eu)) & (e0 < 0.9 * eu)
+    if hz.sum() < 3:
+        raise RuntimeError("fewer than 3 hardening points on the steel curve")
+    slope, icpt = np.polyfit(e0[hz], s0[hz], 1)
+    ex = icpt / (Em - slope)
+    fy = float(Em * ex)
+    ft = float(s0.max())
+    return dict(fy=fy, ft=ft, ft_fy=ft / fy, eu=eu, E=Em, hardening_modulus=float(slope),
+                harden=float(slope / Em), strain_at_peak=float(e0[np.argmax(s0)]),
+                inelastic_bonds=int(curve[brk[0] - 1, 3]), points=int(len(e0)))
+
+
+def measure_interface(curve: np.ndarray, tgt: dict) -> dict:
+    """curve: slip, loaded-end slip, force, tau (Pa).  tau_max = peak mean
+    bond stress and its slip; the mean stress on the plateau (s1..s2), at
+    s1, in the middle of the decay, and the residual (mean over s3..end);
+    the rms deviation from the MC2010 curve over the record, / tau_max."""
+    s, tau = curve[:, 0], curve[:, 3]
+    i = int(np.argmax(tau))
+    s1, s2, s3 = tgt["s1"], tgt["s2"], tgt["s3"]
+    plateau = (s >= s1) & (s <= s2)
+    resid = s >= s3
+    if plateau.sum() < 2 or resid.sum() < 2:
+        raise RuntimeError(f"the pull-out record ends at slip {s[-1]:.3g} m: it must pass "
+                           f"s3 = {s3:.3g} m (raise smax)")
+    ref = mc2010_tau(s, tgt["fcm"], s1, s2, s3, tgt["tau_f"] / tgt["tau_max"])
+    mid = 0.5 * (s2 + s3)
+    return dict(tau_max=float(tau[i]), slip_at_peak=float(s[i]),
+                tau_at_s1=float(np.interp(s1, s, tau)),
+                tau_plateau=float(np.mean(tau[plateau])),
+                tau_mid_decay=float(np.interp(mid, s, tau)),
+                tau_mid_decay_target=float(mc2010_tau(mid, tgt["fcm"], s1, s2, s3,
+                                                      tgt["tau_f"] / tgt["tau_max"])),
+                tau_f=float(np.mean(tau[resid])),
+                tau_at_s3=float(np.interp(s3, s, tau)),
+                rms_over_tau_max=float(np.sqrt(np.mean((tau - ref) ** 2)) / tgt["tau_max"]),
+                slip_end=float(s[-1]),
+                loaded_end_minus_mean_slip=float(np.max(np.abs(curve[:, 1] - s))))
+
+
+def measure_couplet(curve: np.ndarray) -> dict:
+    """curve: u, stress (Pa), sigma (Pa), broken, mode-broken.  The peak
+    stress, its displacement, the broken bonds at the end."""
+    u, s = curve[:, 0], curve[:, 1]
+    i = int(np.argmax(s))
+    return dict(peak=float(s[i]), u_at_peak=float(u[i]), sigma_mean=float(np.mean(curve[i:, 2])),
+                broken=int(curve[-1, 3]))
+
+
+def mohr_coulomb(sigma, tau) -> tuple[float, float]:
+    """Least-squares line tau = c + mu sigma: (c, mu)."""
+    mu, c = np.polyfit(np.asarray(sigma, float), np.asarray(tau, float), 1)
+    return float(c), float(mu)
