@@ -1,5 +1,8 @@
 """python3 -m calibrate: measure and adjust the concrete bond coefficients.
 
+(python3 -m calibrate steel|interface|joints: the virtual tests of the
+other materials, tools/calibrate/virtual.py.)
+
 Each iteration runs the virtual direct tension test and the uniaxial
 compression test (inputs/compression/in.compression, -var packing random,
 -var range R) with the current coefficients, measures E, nu (affine fit of
@@ -175,6 +178,12 @@ def write_include(path, coef, meas, tgt, small, history):
 
 
 def main(argv=None):
+    import sys
+    argv = sys.argv[1:] if argv is None else argv
+    if argv and argv[0] in ("steel", "interface", "joints"):
+        # the virtual tests of steel, interface and joints (tools/calibrate/virtual.py)
+        from . import virtual
+        return virtual.main(argv)
     ap = argparse.ArgumentParser(prog="python3 -m calibrate", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--small", action="store_true", help="small specimen (quick)")

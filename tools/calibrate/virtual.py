@@ -234,3 +234,209 @@ def mohr_coulomb(sigma, tau) -> tuple[float, float]:
     """Least-squares line tau = c + mu sigma: (c, mu)."""
     mu, c = np.polyfit(np.asarray(sigma, float), np.asarray(tau, float), 1)
     return float(c), float(mu)
+
+
+def pullout_geometric_tau(s, tgt: dict, kn_b: float, db: float = DB, nif: float = 2.0,
+                          alpha: float = 0.4) -> np.ndarray:
+    """The mean bond stress the pull-out geometry gives in closed form: a
+    bar disc that slides by s past a fixed concrete disc beside it (centre
+    distance r0 = db) turns the bond line by phi, tan phi = s/r0; the
+    bond's tangential slip is the integral of r0/r ds, us = r0 asinh(s/r0)
+    (< s), its bond-slip force F(us) acts along the turned tangent (axial
+    share cos phi), and the normal spring kn_b, stretched by
+    r - r0 = sqrt(r0^2 + s^2) - r0, adds fn sin phi.  Per bar disc nif bonds
+    over the surface 2 db x 1 m:
+        tau(s) = nif [F(us) cos phi + kn_b (r - r0) sin phi] / (2 db)."""
+    s = np.abs(np.asarray(s, float))
+    r0 = db
+    r = np.hypot(r0, s)
+    us = r0 * np.arcsinh(s / r0)
+    ab = 2.0 * db / nif
+    F = mc2010_tau(us, tgt["fcm"], tgt["s1"], tgt["s2"], tgt["s3"],
+                   tgt["tau_f"] / tgt["tau_max"], alpha) * ab
+    return nif * (F * r0 / r + kn_b * (r - r0) * s / r) / (2.0 * db)
+
+
+# ---------------------------------------------------------------------------
+# python3 -m calibrate steel|interface|joints
+
+import argparse  # noqa: E402
+import json  # noqa: E402
+import os  # noqa: E402
+import platform  # noqa: E402
+import re  # noqa: E402
+import tempfile  # noqa: E402
+import time  # noqa: E402
+
+KINDS = ("steel", "interface", "joints")
+MAT = ROOT / "inputs" / "materials"
+# tolerances of the verdicts (relative; docs/materials.md, tests/lammps/test_materials_*.py)
+TOL_STEEL = dict(fy=0.02, ft_fy=0.01, eu=0.05)
+TOL_INTERFACE = dict(tau_max=0.10, tau_plateau=0.10, tau_mid_decay=0.10, tau_f=0.10)
+TOL_GEOMETRIC = 0.02      # measured curve against pullout_geometric_tau, / tau_max
+
+
+def calibrated_value(name: str, path: Path = MAT / "calibrated.in") -> float:
+    m = re.search(rf"variable\s+{name}\s+index\s+(\S+)", Path(path).read_text())
+    if not m:
+        raise KeyError(f"{path}: no variable {name}")
+    return float(m.group(1))
+
+
+def table_value(name: str) -> float:
+    """The default of an index variable of materials.in."""
+    return calibrated_value(name, MAT / "materials.in")
+
+
+def _machine() -> dict:
+    return dict(node=platform.node(), system=platform.platform(), cpus=os.cpu_count(),
+                python=platform.python_version())
+
+
+def _verdict(meas: dict, tgt: dict, tol: dict) -> dict:
+    out = {}
+    for k, t in tol.items():
+        err = (meas[k] - tgt[k]) / tgt[k]
+        out[k] = dict(value=meas[k], target=tgt[k], rel_error=err, tol=t, reached=abs(err) <= t)
+    return out
+
+
+def _positive(name, x):
+    if not (x > 0 and math.isfinite(x)):
+        raise SystemExit(f"calibrate: {name} must be a finite number > 0, not {x!r}")
+
+
+def run_steel(args, wd: Path) -> dict:
+    fy, k, eu = args.fy, args.ftfy, args.eu
+    E = table_value("E_s")
+    _positive("--fy", fy)
+    if not (k > 1 and math.isfinite(k)):
+        raise SystemExit(f"calibrate: --ftfy must be > 1 (hardening), not {k!r}")
+    if not (eu > fy / E and math.isfinite(eu)):
+        raise SystemExit(f"calibrate: --eu must exceed the yield strain fy/E = {fy / E:.4g}, "
+                         f"not {eu!r}")
+    tgt = targets_steel(fy, k, eu, E)
+    t0 = time.time()
+    run_deck("in.steel", wd, dict(fy_s=fy, ftfy_s=k, eu_s=eu), np_=args.np)
+    m = measure_steel(read_curve(wd / "curve.txt"), E, fy)
+    m["seconds"] = round(time.time() - t0, 1)
+    return dict(target=tgt, measured=m, verdict=_verdict(m, tgt, TOL_STEEL))
+
+
+def run_interface(args, wd: Path) -> dict:
+    _positive("--fcm", args.fcm)
+    _positive("--s3", args.s3)
+    s1, s2 = table_value("s1_s"), table_value("s2_s")
+    if not args.s3 > s2:
+        raise SystemExit(f"calibrate: --s3 must exceed s2 = {s2:g} m, not {args.s3!r}")
+    tgt = targets_interface(args.fcm, s1, s2, args.s3, table_value("rf_s"))
+    t0 = time.time()
+    run_deck("in.pullout", wd, dict(fcm_c=args.fcm, s3_s=args.s3, smax=1.3 * args.s3),
+             np_=args.np)
+    c = read_curve(wd / "curve.txt")
+    m = measure_interface(c, tgt)
+    m["seconds"] = round(time.time() - t0, 1)
+    # the closed form of the disc geometry (bond line turning with the slip)
+    ms, mc = (table_value(n) * math.pi * (0.5 * DB) ** 2 for n in ("rho_s", "rho_c"))
+    kn_b = table_value("knb_s") * (2 * ms * mc / (ms + mc)) * calibrated_value("vp_c") ** 2 / DB ** 2
+    geo = pullout_geometric_tau(c[:, 0], tgt, kn_b)
+    m["geometric_rms_over_tau_max"] = float(np.sqrt(np.mean((c[:, 3] - geo) ** 2)) / tgt["tau_max"])
+    m["geometric_tau_f"] = float(np.mean(geo[c[:, 0] >= tgt["s3"]]))
+    m["kn_b"] = kn_b
+    v = _verdict(m, dict(tgt, tau_plateau=tgt["tau_max"],
+                         tau_mid_decay=m["tau_mid_decay_target"]), TOL_INTERFACE)
+    v["geometric_rms_over_tau_max"] = dict(value=m["geometric_rms_over_tau_max"], target=0.0,
+                                           tol=TOL_GEOMETRIC,
+                                           reached=m["geometric_rms_over_tau_max"] <= TOL_GEOMETRIC)
+    curve = dict(slip=c[::5, 0].tolist(), tau=c[::5, 3].tolist())
+    return dict(target=tgt, measured=m, verdict=v, curve=curve)
+
+
+def _couplet(wd, mode, sigma, joint, np_):
+    run_deck("in.couplet", wd, dict(mode=mode, sigma=sigma, joint=joint), np_=np_)
+    m = measure_couplet(read_curve(wd / "curve.txt"))
+    recs = mt.parse_breaklog(wd / "breaks.log")
+    m["broken_joint"] = int(sum(1 for r in recs if int(r["type"]) == 2))
+    m["broken_concrete"] = int(sum(1 for r in recs if int(r["type"]) == 1))
+    return m
+
+
+def run_joints(args, wd: Path) -> dict:
+    sig = [float(x) for x in args.sigma]
+    if len(sig) < 2 or len(set(sig)) < 2:
+        raise SystemExit("calibrate: --sigma needs at least 2 different precompressions (Pa)")
+    if any(not (s >= 0 and math.isfinite(s)) for s in sig):
+        raise SystemExit(f"calibrate: --sigma values must be >= 0 (compression), not {sig}")
+    t0 = time.time()
+    out = dict(tension={}, shear={})
+    for joint, name in ((1, "joint"), (0, "block")):
+        out["tension"][name] = _couplet(wd / f"tension_{name}", "tension", 0.0, joint, args.np)
+        out["shear"][name] = [dict(sigma=s, **_couplet(wd / f"shear_{name}_{s:g}", "shear", s,
+                                                       joint, args.np)) for s in sig]
+    fit = {}
+    for name in ("joint", "block"):
+        c, mu = mohr_coulomb(sig, [r["peak"] for r in out["shear"][name]])
+        fit[name] = dict(c=c, mu=mu)
+    ftj, ftb = out["tension"]["joint"]["peak"], out["tension"]["block"]["peak"]
+    tgt = dict(ft_j=table_value("ft_j"), fv_j=table_value("fv_j"), mu_j=table_value("mu_j"),
+               ft_c=table_value("ft_c"))
+    tgt["ratio"] = tgt["ft_j"] / tgt["ft_c"]
+    meas = dict(ft_j=ftj, ft_block=ftb, ratio=ftj / ftb, c_j=fit["joint"]["c"],
+                mu_j=fit["joint"]["mu"], c_block=fit["block"]["c"], mu_block=fit["block"]["mu"],
+                joint_bonds=int(re.search(r"bonds_type2\": (\d+)",
+                                          (VDIR / "data.couplet").read_text()).group(1)),
+                seconds=round(time.time() - t0, 1),
+                kt_j_suggested=tgt["ft_j"] / ftj)
+    verdict = {k: dict(value=meas[m_], target=tgt[t_], rel_error=(meas[m_] - tgt[t_]) / tgt[t_])
+               for k, m_, t_ in (("ft_j", "ft_j", "ft_j"), ("fv_j", "c_j", "fv_j"),
+                                 ("mu_j", "mu_j", "mu_j"), ("ratio", "ratio", "ratio"))}
+    return dict(target=tgt, measured=meas, verdict=verdict, runs=out)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(
+        prog="python3 -m calibrate steel|interface|joints",
+        description="Virtual tests of the steel (in.steel), the steel-concrete interface "
+                    "(in.pullout) and the masonry joints (in.couplet) with the material table "
+                    "(inputs/materials/materials.in); measured against closed-form targets, "
+                    "recorded in inputs/materials/calibration.<kind>.json (docs/materials.md).")
+    ap.add_argument("kind", choices=KINDS)
+    ap.add_argument("--np", type=int, default=1, help="MPI ranks (default 1)")
+    ap.add_argument("--record", default=None,
+                    help="JSON record (default inputs/materials/calibration.<kind>.json)")
+    ap.add_argument("--keep", default=None, help="run directory (default: a temporary one)")
+    ap.add_argument("--fy", type=float, default=None, help="steel: yield stress, Pa (table fy_s)")
+    ap.add_argument("--ftfy", type=float, default=None, help="steel: ft/fy (table ftfy_s)")
+    ap.add_argument("--eu", type=float, default=None, help="steel: rupture strain (table eu_s)")
+    ap.add_argument("--fcm", type=float, default=None,
+                    help="interface: concrete fcm, MPa (table fcm_c)")
+    ap.add_argument("--s3", type=float, default=None, help="interface: s3, m (table s3_s)")
+    ap.add_argument("--sigma", nargs="+", default=["0.2e6", "0.6e6", "1.0e6"],
+                    help="joints: precompressions of the shear tests, Pa (EN 1052-3: 0.2, 0.6, "
+                         "1.0 MPa)")
+    args = ap.parse_args(argv)
+    if args.np < 1:
+        raise SystemExit(f"calibrate: --np must be >= 1, not {args.np}")
+    for opt, var in (("fy", "fy_s"), ("ftfy", "ftfy_s"), ("eu", "eu_s"), ("fcm", "fcm_c"),
+                     ("s3", "s3_s")):
+        if getattr(args, opt) is None:
+            setattr(args, opt, table_value(var))
+    try:
+        args.sigma = [float(s) for s in args.sigma]
+    except ValueError:
+        raise SystemExit(f"calibrate: --sigma takes numbers (Pa), not {args.sigma}")
+    wd = Path(args.keep) if args.keep else Path(tempfile.mkdtemp(prefix=f"calib_{args.kind}_"))
+    wd.mkdir(parents=True, exist_ok=True)
+    rec = dict(kind=args.kind, date=time.strftime("%Y-%m-%d"), ranks=args.np, machine=_machine(),
+               lammps_version=mt.LAMMPS_VERSION, command="python3 -m calibrate " +
+               " ".join(argv if argv is not None else __import__("sys").argv[2:]))
+    rec.update(dict(steel=run_steel, interface=run_interface, joints=run_joints)[args.kind](args, wd))
+    rec["dir"] = str(wd)
+    path = Path(args.record) if args.record else MAT / f"calibration.{args.kind}.json"
+    path.write_text(json.dumps(rec, indent=1, default=float) + "\n")
+    for k, v in rec["verdict"].items():
+        flag = "" if "reached" not in v else ("  reached" if v["reached"] else "  MISSED")
+        print(f"{args.kind}: {k} {v['value']:.5g} (target {v['target']:.5g}"
+              + (f", rel. error {v['rel_error']:+.2%}" if "rel_error" in v else "") + f"){flag}")
+    print(f"wrote {path}")
+    return rec
