@@ -317,7 +317,7 @@ def run_steel(args, wd: Path) -> dict:
                          f"not {eu!r}")
     tgt = targets_steel(fy, k, eu, E)
     t0 = time.time()
-    run_deck("in.steel", wd, dict(fy_s=fy, ftfy_s=k, eu_s=eu), np_=args.np)
+    run_deck("in.steel", wd, dict(fy_s=fy, ftfy_s=k, eu_s=eu, emax=1.4 * eu), np_=args.np)
     m = measure_steel(read_curve(wd / "curve.txt"), E, fy)
     m["seconds"] = round(time.time() - t0, 1)
     return dict(target=tgt, measured=m, verdict=_verdict(m, tgt, TOL_STEEL))

@@ -1,0 +1,46 @@
+"""Bad input to python3 -m calibrate steel|interface|joints and to the
+geometries of the virtual tests: a clear error, no run."""
+import pytest
+
+import mortar_testlib as mt  # noqa: F401  (tools/ on the path)
+from calibrate import virtual
+from calibrate.__main__ import main as calibrate_main
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["steel", "--fy", "-1"], "--fy must be a finite number > 0"),
+    (["steel", "--ftfy", "1.0"], "--ftfy must be > 1"),
+    (["steel", "--eu", "0.002"], "--eu must exceed the yield strain"),
+    (["interface", "--fcm", "0"], "--fcm must be a finite number > 0"),
+    (["interface", "--s3", "1.5e-3"], "--s3 must exceed s2"),
+    (["joints", "--sigma", "0.5e6"], "--sigma needs at least 2 different"),
+    (["joints", "--sigma", "0.5e6", "-0.5"], "--sigma values must be >= 0"),
+    (["joints", "--sigma", "a", "b"], "--sigma takes numbers"),
+    (["steel", "--np", "0"], "--np must be >= 1"),
+])
+def test_bad_options(argv, words, tmp_path):
+    with pytest.raises(SystemExit) as exc:
+        calibrate_main(argv + ["--keep", str(tmp_path), "--record", str(tmp_path / "r.json")])
+    assert words in str(exc.value)
+    assert not (tmp_path / "r.json").exists()
+
+
+def test_unknown_kind(capsys):
+    with pytest.raises(SystemExit):
+        virtual.main(["concrete"])
+    assert "invalid choice" in capsys.readouterr().err
+
+
+def test_bad_geometries():
+    with pytest.raises(ValueError, match="at least 3 discs"):
+        virtual.bar_assembly(nbar=2)
+    with pytest.raises(ValueError, match="at least 1 embedded"):
+        virtual.pullout_assembly(nemb=0)
+    with pytest.raises(ValueError, match="diameter must be > 0"):
+        virtual.bar_assembly(db=0.0)
+
+
+def test_shipped_geometries_are_what_the_generator_writes(tmp_path):
+    virtual.write_geometries(tmp_path)
+    for name in ("data.bar", "bar.scene.in", "data.pullout", "pullout.scene.in"):
+        assert (tmp_path / name).read_text() == (virtual.VDIR / name).read_text(), name
