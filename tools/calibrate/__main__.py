@@ -180,7 +180,7 @@ def write_include(path, coef, meas, tgt, small, history):
 def main(argv=None):
     import sys
     argv = sys.argv[1:] if argv is None else argv
-    if argv and argv[0] in ("steel", "interface", "joints"):
+    if argv and argv[0] in ("steel", "interface", "joints", "figures"):
         # the virtual tests of steel, interface and joints (tools/calibrate/virtual.py)
         from . import virtual
         return virtual.main(argv)

@@ -268,7 +268,8 @@ import re  # noqa: E402
 import tempfile  # noqa: E402
 import time  # noqa: E402
 
-KINDS = ("steel", "interface", "joints")
+KINDS = ("steel", "interface", "joints", "figures")
+FIGDIR = ROOT / "docs" / "figures"
 MAT = ROOT / "inputs" / "materials"
 # tolerances of the verdicts (relative; docs/materials.md, tests/lammps/test_materials_*.py)
 TOL_STEEL = dict(fy=0.02, ft_fy=0.01, eu=0.05)
@@ -320,7 +321,9 @@ def run_steel(args, wd: Path) -> dict:
     run_deck("in.steel", wd, dict(fy_s=fy, ftfy_s=k, eu_s=eu, emax=1.4 * eu), np_=args.np)
     m = measure_steel(read_curve(wd / "curve.txt"), E, fy)
     m["seconds"] = round(time.time() - t0, 1)
-    return dict(target=tgt, measured=m, verdict=_verdict(m, tgt, TOL_STEEL))
+    c = read_curve(wd / "curve.txt")
+    curve = dict(strain=c[::2, 0].tolist(), stress=c[::2, 1].tolist(), broken=c[::2, 2].tolist())
+    return dict(target=tgt, measured=m, verdict=_verdict(m, tgt, TOL_STEEL), curve=curve)
 
 
 def run_interface(args, wd: Path) -> dict:
@@ -425,6 +428,8 @@ def main(argv=None):
         args.sigma = [float(s) for s in args.sigma]
     except ValueError:
         raise SystemExit(f"calibrate: --sigma takes numbers (Pa), not {args.sigma}")
+    if args.kind == "figures":
+        return figures(FIGDIR)
     wd = Path(args.keep) if args.keep else Path(tempfile.mkdtemp(prefix=f"calib_{args.kind}_"))
     wd.mkdir(parents=True, exist_ok=True)
     rec = dict(kind=args.kind, date=time.strftime("%Y-%m-%d"), ranks=args.np, machine=_machine(),
@@ -440,3 +445,95 @@ def main(argv=None):
               + (f", rel. error {v['rel_error']:+.2%}" if "rel_error" in v else "") + f"){flag}")
     print(f"wrote {path}")
     return rec
+
+
+def figures(outdir: Path = FIGDIR) -> list[Path]:
+    """docs/figures/materials_{steel,bondslip,joints}.png from the records
+    calibration.{steel,interface,joints}.json (python3 -m calibrate figures)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    recs = {}
+    for k in ("steel", "interface", "joints"):
+        path = MAT / f"calibration.{k}.json"
+        if not path.exists():
+            raise SystemExit(f"calibrate figures: {path} missing: run python3 -m calibrate {k}")
+        recs[k] = json.loads(path.read_text())
+    out = []
+    outdir = Path(outdir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    # steel: stress-strain against the bilinear target
+    r = recs["steel"]
+    t, c = r["target"], r["curve"]
+    e = np.array(c["strain"])
+    s = np.array(c["stress"])
+    keep = np.array(c["broken"]) == 0
+    ey = t["fy"] / t["E"]
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.plot(100 * e[keep], s[keep] / 1e6, "b-", lw=2, label="virtual test (in.steel)")
+    ax.plot([0, 100 * ey, 100 * t["eu"]], [0, t["fy"] / 1e6, t["ft"] / 1e6], "k--",
+            label="target: fy 500 MPa, ft/fy 1.08 at 5 % (B500B)")
+    ax.plot([100 * r["measured"]["eu"]], [r["measured"]["ft"] / 1e6], "rx", ms=10,
+            label=f"rupture at {100 * r['measured']['eu']:.2f} %")
+    ax.set_xlabel("strain (%)")
+    ax.set_ylabel("stress = force / db (MPa)")
+    ax.set_ylim(0, 620)
+    ax.legend(loc="lower right")
+    ax.set_title("steel bond type 4: stress-strain of the bar")
+    fig.tight_layout()
+    out.append(outdir / "materials_steel.png")
+    fig.savefig(out[-1], dpi=110)
+    plt.close(fig)
+    # interface: bond stress-slip against MC2010 and the geometric closed form
+    r = recs["interface"]
+    t, c = r["target"], r["curve"]
+    s = np.array(c["slip"])
+    tau = np.array(c["tau"])
+    ss = np.linspace(0, s.max(), 400)
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.plot(1e3 * s, tau / 1e6, "b-", lw=2, label="virtual pull-out (in.pullout)")
+    ax.plot(1e3 * ss, mc2010_tau(ss, t["fcm"], t["s1"], t["s2"], t["s3"],
+                                 t["tau_f"] / t["tau_max"]) / 1e6, "k--",
+            label="fib MC2010 Table 6.1-1 (good bond, pull-out)")
+    ax.plot(1e3 * ss, pullout_geometric_tau(ss, t, r["measured"]["kn_b"]) / 1e6, "g:", lw=2,
+            label="closed form of the disc geometry")
+    ax.set_xlabel("slip (mm)")
+    ax.set_ylabel("mean bond stress (MPa)")
+    ax.set_ylim(0, 1.15 * t["tau_max"] / 1e6)
+    ax.legend(loc="upper right")
+    ax.set_title(f"interface bond type 5, fcm {t['fcm']:g} MPa")
+    fig.tight_layout()
+    out.append(outdir / "materials_bondslip.png")
+    fig.savefig(out[-1], dpi=110)
+    plt.close(fig)
+    # joints: peak shear stress against precompression, tensile strengths at 0
+    r = recs["joints"]
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for name, col in (("joint", "r"), ("block", "b")):
+        pts = r["runs"]["shear"][name]
+        sg = np.array([p["sigma"] for p in pts])
+        pk = np.array([p["peak"] for p in pts])
+        cf, mu = mohr_coulomb(sg, pk)
+        ax.plot(sg / 1e6, pk / 1e6, col + "o", label=f"{name}: shear, c {cf / 1e6:.2f} MPa, "
+                f"mu {mu:.2f}")
+        xs = np.array([0, sg.max()])
+        ax.plot(xs / 1e6, (cf + mu * xs) / 1e6, col + "-")
+        ft = r["runs"]["tension"][name]["peak"]
+        ax.plot([0], [ft / 1e6], col + "s", mfc="none", ms=9, label=f"{name}: tension {ft / 1e6:.2f} MPa")
+    tg = r["target"]
+    xs = np.array([0, 1.0])
+    ax.plot(xs, tg["fv_j"] / 1e6 + tg["mu_j"] * xs, "k--",
+            label=f"table: fv_j {tg['fv_j'] / 1e6:g} MPa + mu_j {tg['mu_j']:g} sigma")
+    ax.set_xlabel("precompression sigma (MPa)")
+    ax.set_ylabel("peak stress (MPa)")
+    ax.set_xlim(-0.05, 1.1)
+    ax.set_ylim(0, 3.6)
+    ax.legend(loc="lower right", fontsize=8)
+    ax.set_title("couplet (in.couplet): joint against blocks")
+    fig.tight_layout()
+    out.append(outdir / "materials_joints.png")
+    fig.savefig(out[-1], dpi=110)
+    plt.close(fig)
+    for p in out:
+        print(f"wrote {p}")
+    return out
