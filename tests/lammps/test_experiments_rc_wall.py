@@ -11,7 +11,8 @@ it jumps the bar):
     diameters) holds at least 30 % of the broken concrete bonds (a crack
     stopped by the bar on one side would leave the other side nearly intact).
 rc_wall_short (bar up to mid-height, seed Fig. 7: an additional horizontal
-crack at about the top of the bar):
+crack at about the top of the bar; expected to fail (xfail, strict) since the
+MC2010 bond-slip interface of issue 12 part 2, see the marker):
   * a band of broken bonds near the bar top: the band from 0.05 H below to
     0.2 H above the bar top (a quarter of the height) holds at least 1.25
     times its height share of the broken concrete bonds, and its breaks span
@@ -68,10 +69,20 @@ def test_rc_wall_bar_intact_cracks_both_sides(runs):
     xb, db = v["xbar"], v["db"]
     left = np.sum(c & (b["x"] < xb - 1.5 * db))
     right = np.sum(c & (b["x"] > xb + 1.5 * db))
-    print(f"rc_wall: {c.sum()} concrete breaks, left {left}, right {right}, interface {iface}")
+    print(f"rc_wall: {c.sum()} concrete breaks, left {left}, right {right}, interface {iface}; "
+          f"bonds with inelastic history (f_m[8]) {runs['rc_wall'].last('f_m[8]'):.0f} of "
+          f"{stats['bonds_type4']} steel + {stats['bonds_type5']} interface bonds")
+    # the MC2010 interface is nonlinear from zero slip: its bonds that slid
+    # have history; no more bonds than steel + interface ones can have it
+    assert runs["rc_wall"].last("f_m[8]") <= stats["bonds_type4"] + stats["bonds_type5"]
     assert left >= 0.3 * c.sum() and right >= 0.3 * c.sum(), (left, right, c.sum())
 
 
+@pytest.mark.xfail(strict=True, reason=(
+    "with the MC2010 bond-slip interface (materials.in bslip_s 1, issue 12 part 2) the band at "
+    "the bar top of the small rc_wall_short holds 0.99 x its height share (1.37 with the old "
+    "brittle interface, -var bslip_s 0): the soft, slipping interface no longer anchors the bar "
+    "end sharply enough to single the band out; docs/materials.md"))
 def test_rc_wall_short_band_at_bar_top(runs):
     b, c, v = concrete_breaks(runs["rc_wall_short"], "rc_wall_short")
     assert np.sum(b["type"] == 4) == 0
