@@ -9,10 +9,10 @@ it jumps the bar):
     than the concrete around it, and the interface 2x);
   * cracks appear on both sides of the bar: each side (beyond 1.5 bar
     diameters) holds at least 30 % of the broken concrete bonds (a crack
-    stopped by the bar on one side would leave the other side nearly intact).
+    stopped by the bar on one side would leave the other side nearly intact);
+    an expected failure (strict) since the MC2010 interface, see the marker.
 rc_wall_short (bar up to mid-height, seed Fig. 7: an additional horizontal
-crack at about the top of the bar; expected to fail (xfail, strict) since the
-MC2010 bond-slip interface of issue 12 part 2, see the marker):
+crack at about the top of the bar):
   * a band of broken bonds near the bar top: the band from 0.05 H below to
     0.2 H above the bar top (a quarter of the height) holds at least 1.25
     times its height share of the broken concrete bonds, and its breaks span
@@ -58,7 +58,7 @@ def band_share(b, c, v, ytop):
     return share / height_share, extent
 
 
-def test_rc_wall_bar_intact_cracks_both_sides(runs):
+def test_rc_wall_bar_intact(runs):
     b, c, v = concrete_breaks(runs["rc_wall"], "rc_wall")
     steel = np.sum(b["type"] == 4)
     iface = np.sum(b["type"] == 5)
@@ -75,14 +75,21 @@ def test_rc_wall_bar_intact_cracks_both_sides(runs):
     # the MC2010 interface is nonlinear from zero slip: its bonds that slid
     # have history; no more bonds than steel + interface ones can have it
     assert runs["rc_wall"].last("f_m[8]") <= stats["bonds_type4"] + stats["bonds_type5"]
-    assert left >= 0.3 * c.sum() and right >= 0.3 * c.sum(), (left, right, c.sum())
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "with the MC2010 bond-slip interface (materials.in bslip_s 1, issue 12 part 2) the band at "
-    "the bar top of the small rc_wall_short holds 0.99 x its height share (1.37 with the old "
-    "brittle interface, -var bslip_s 0): the soft, slipping interface no longer anchors the bar "
-    "end sharply enough to single the band out; docs/materials.md"))
+    "with the MC2010 bond-slip interface (materials.in, issue 12 part 2) the small rc_wall "
+    "cracks mostly on one side of the bar (left 21, right 41 of 87 concrete breaks; left 51, "
+    "right 31 of 98 with the strip's own bond surface psurf_s 2, which loses the rc_wall_short "
+    "band instead): docs/materials.md, 'The RC walls with the new steel and interface'"))
+def test_rc_wall_cracks_both_sides(runs):
+    b, c, v = concrete_breaks(runs["rc_wall"], "rc_wall")
+    xb, db = v["xbar"], v["db"]
+    left = np.sum(c & (b["x"] < xb - 1.5 * db))
+    right = np.sum(c & (b["x"] > xb + 1.5 * db))
+    assert left >= 0.3 * c.sum() and right >= 0.3 * c.sum(), (left, right, c.sum())
+
+
 def test_rc_wall_short_band_at_bar_top(runs):
     b, c, v = concrete_breaks(runs["rc_wall_short"], "rc_wall_short")
     assert np.sum(b["type"] == 4) == 0

@@ -6,7 +6,7 @@ inputs/materials/virtual/ and the measures taken from their curves.
              of the elastic and the hardening line fits), ft = peak stress,
              ft/fy, the strain at rupture (last point before the break)
   interface  in.pullout (data.pullout): mean bond stress (force on the
-             fixed block / bar surface 2 Lb x 1 m) against the slip, read
+             fixed block / bar surface psurf_s Lb x 1 m) against the slip, read
              at the points of the MC2010 curve
   joints     in.couplet (data.couplet, tools/scenes build couplet): tensile
              strength of the joint and of the blocks (joint bonds as
@@ -237,7 +237,7 @@ def mohr_coulomb(sigma, tau) -> tuple[float, float]:
 
 
 def pullout_geometric_tau(s, tgt: dict, kn_b: float, db: float = DB, nif: float = 2.0,
-                          alpha: float = 0.4) -> np.ndarray:
+                          alpha: float = 0.4, psurf: float = 4.0) -> np.ndarray:
     """The mean bond stress the pull-out geometry gives in closed form: a
     bar disc that slides by s past a fixed concrete disc beside it (centre
     distance r0 = db) turns the bond line by phi, tan phi = s/r0; the
@@ -245,16 +245,16 @@ def pullout_geometric_tau(s, tgt: dict, kn_b: float, db: float = DB, nif: float 
     (< s), its bond-slip force F(us) acts along the turned tangent (axial
     share cos phi), and the normal spring kn_b, stretched by
     r - r0 = sqrt(r0^2 + s^2) - r0, adds fn sin phi.  Per bar disc nif bonds
-    over the surface 2 db x 1 m:
-        tau(s) = nif [F(us) cos phi + kn_b (r - r0) sin phi] / (2 db)."""
+    over the surface psurf db x 1 m (materials.in psurf_s):
+        tau(s) = nif [F(us) cos phi + kn_b (r - r0) sin phi] / (psurf db)."""
     s = np.abs(np.asarray(s, float))
     r0 = db
     r = np.hypot(r0, s)
     us = r0 * np.arcsinh(s / r0)
-    ab = 2.0 * db / nif
+    ab = psurf * db / nif
     F = mc2010_tau(us, tgt["fcm"], tgt["s1"], tgt["s2"], tgt["s3"],
                    tgt["tau_f"] / tgt["tau_max"], alpha) * ab
-    return nif * (F * r0 / r + kn_b * (r - r0) * s / r) / (2.0 * db)
+    return nif * (F * r0 / r + kn_b * (r - r0) * s / r) / (psurf * db)
 
 
 # ---------------------------------------------------------------------------
@@ -342,10 +342,12 @@ def run_interface(args, wd: Path) -> dict:
     # the closed form of the disc geometry (bond line turning with the slip)
     ms, mc = (table_value(n) * math.pi * (0.5 * DB) ** 2 for n in ("rho_s", "rho_c"))
     kn_b = table_value("knb_s") * (2 * ms * mc / (ms + mc)) * calibrated_value("vp_c") ** 2 / DB ** 2
-    geo = pullout_geometric_tau(c[:, 0], tgt, kn_b)
+    psurf = table_value("psurf_s")
+    geo = pullout_geometric_tau(c[:, 0], tgt, kn_b, psurf=psurf)
     m["geometric_rms_over_tau_max"] = float(np.sqrt(np.mean((c[:, 3] - geo) ** 2)) / tgt["tau_max"])
     m["geometric_tau_f"] = float(np.mean(geo[c[:, 0] >= tgt["s3"]]))
     m["kn_b"] = kn_b
+    m["psurf"] = psurf
     v = _verdict(m, dict(tgt, tau_plateau=tgt["tau_max"],
                          tau_mid_decay=m["tau_mid_decay_target"]), TOL_INTERFACE)
     v["geometric_rms_over_tau_max"] = dict(value=m["geometric_rms_over_tau_max"], target=0.0,
@@ -495,7 +497,8 @@ def figures(outdir: Path = FIGDIR) -> list[Path]:
     ax.plot(1e3 * ss, mc2010_tau(ss, t["fcm"], t["s1"], t["s2"], t["s3"],
                                  t["tau_f"] / t["tau_max"]) / 1e6, "k--",
             label="fib MC2010 Table 6.1-1 (good bond, pull-out)")
-    ax.plot(1e3 * ss, pullout_geometric_tau(ss, t, r["measured"]["kn_b"]) / 1e6, "g:", lw=2,
+    ax.plot(1e3 * ss, pullout_geometric_tau(ss, t, r["measured"]["kn_b"],
+                                            psurf=r["measured"]["psurf"]) / 1e6, "g:", lw=2,
             label="closed form of the disc geometry")
     ax.set_xlabel("slip (mm)")
     ax.set_ylabel("mean bond stress (MPa)")
