@@ -118,3 +118,41 @@ def scene_vars(name, small=True):
     text = (INPUTS / name / f"{stem}.scene.in").read_text()
     return {m.group(1): float(m.group(2))
             for m in re.finditer(r"variable s_(\w+) equal (\S+)", text)}
+
+
+def rc_wall_concrete_breaks(workdir, name):
+    """(broken bonds, mask of the concrete ones in the wall, scene vars) of
+    an rc_wall / rc_wall_short run: concrete bonds of the wall, leaving out
+    the layers at the base and under the beam (flexural cracking of the end
+    sections)."""
+    v = scene_vars(name)
+    b = broken_bonds(workdir)
+    H = v["H"]
+    c = (b["type"] == 1) & (b["y"] > 0.06 * H) & (b["y"] < 0.97 * H)
+    return b, c, v
+
+
+def rc_wall_band_share(b, c, v, ytop):
+    """The band from 0.05 H below to 0.2 H above ytop: its share of the
+    concrete breaks c over its share of the wall height (0.91 H), and the
+    x-extent of its breaks."""
+    H = v["H"]
+    lo, hi = ytop - 0.05 * H, ytop + 0.20 * H
+    inb = c & (b["y"] >= lo) & (b["y"] < hi)
+    share = inb.sum() / max(c.sum(), 1)
+    height_share = (hi - lo) / (0.91 * H)
+    extent = float(np.ptp(b["x"][inb])) if inb.sum() > 1 else 0.0
+    return share / height_share, extent
+
+
+def rc_wall_measures(workdir, name):
+    """The measures of test_experiments_rc_wall.py on one run: concrete
+    breaks, left / right of the bar (beyond 1.5 db), steel and interface
+    breaks, the band at the bar top / its height share."""
+    b, c, v = rc_wall_concrete_breaks(workdir, name)
+    xb, db = v["xbar"], v["db"]
+    ratio, extent = rc_wall_band_share(b, c, v, v["ybar1"])
+    return dict(concrete=int(c.sum()), left=int(np.sum(c & (b["x"] < xb - 1.5 * db))),
+                right=int(np.sum(c & (b["x"] > xb + 1.5 * db))),
+                steel=int(np.sum(b["type"] == 4)), interface=int(np.sum(b["type"] == 5)),
+                band=float(ratio), band_extent=extent)

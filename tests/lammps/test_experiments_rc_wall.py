@@ -39,23 +39,11 @@ def runs(tmp_path_factory):
 
 
 def concrete_breaks(run, name):
-    v = ec.scene_vars(name)
-    b = ec.broken_bonds(run.dir)
-    H = v["H"]
-    # concrete bonds of the wall, leaving out the layers at the base and
-    # under the beam (flexural cracking of the end sections)
-    c = (b["type"] == 1) & (b["y"] > 0.06 * H) & (b["y"] < 0.97 * H)
-    return b, c, v
+    return ec.rc_wall_concrete_breaks(run.dir, name)
 
 
 def band_share(b, c, v, ytop):
-    H = v["H"]
-    lo, hi = ytop - 0.05 * H, ytop + 0.20 * H
-    inb = c & (b["y"] >= lo) & (b["y"] < hi)
-    share = inb.sum() / max(c.sum(), 1)
-    height_share = (hi - lo) / (0.91 * H)
-    extent = float(np.ptp(b["x"][inb])) if inb.sum() > 1 else 0.0
-    return share / height_share, extent
+    return ec.rc_wall_band_share(b, c, v, ytop)
 
 
 def test_rc_wall_bar_intact(runs):

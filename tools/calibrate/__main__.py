@@ -184,6 +184,10 @@ def main(argv=None):
         # the virtual tests of steel, interface and joints (tools/calibrate/virtual.py)
         from . import virtual
         return virtual.main(argv)
+    if argv and argv[0] == "rcwalls":
+        # the small RC walls with the materials and their variants (rcwalls.py)
+        from . import rcwalls
+        return rcwalls.main(argv)
     ap = argparse.ArgumentParser(prog="python3 -m calibrate", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--small", action="store_true", help="small specimen (quick)")

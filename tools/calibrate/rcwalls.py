@@ -1,0 +1,77 @@
+"""python3 -m calibrate rcwalls: the small RC walls (inputs/rc_wall,
+inputs/rc_wall_short, -var small 1, 1 rank) with the material table and
+variants of its steel and interface variables, measured as
+tests/lammps/test_experiments_rc_wall.py measures them (experiments_common),
+plus the peak load, the bonds with inelastic history (f_m[8]) and, in the
+runs with the old brittle interface (bslip_s 0, so that only steel bonds can
+have history), the bars' yielded bonds.  Record: docs/figures/rc_walls_materials.json
+(docs/materials.md, "The RC walls with the new steel and interface").
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from .tests import ROOT, mt
+import experiments_common as ec  # noqa: E402  (tests/lammps on sys.path via calibrate.tests)
+
+# name -> -var settings; "pushover" = a monotonic ramp to 4 x 5e-3 H (bars to yield?)
+VARIANTS = {
+    "table": {},
+    "old interface (bslip_s 0)": dict(bslip_s=0),
+    "strip faces (psurf_s 2)": dict(psurf_s=2.0),
+    "stiff interface normal (knb_s 1)": dict(knb_s=1.0),
+    "pushover, table": dict(load="ramp", udrift=5e-3),
+    "pushover, bslip_s 0": dict(load="ramp", udrift=5e-3, bslip_s=0),
+}
+DECKS = ("rc_wall", "rc_wall_short")
+
+
+def run_one(name, wd, variables):
+    text = (ec.INPUTS / name / f"in.{name}").read_text()
+    var = dict(small=1, sdir=ec.INPUTS / name)
+    var.update(variables)
+    t0 = time.time()
+    run = mt.run_lammps(text, wd, np_=1, variables=var, timeout=1200, name=f"in.{name}")
+    ld = np.loadtxt(wd / "load_disp.txt")
+    i = int(np.argmax(np.abs(ld[:, 1])))
+    m = ec.rc_wall_measures(wd, name)
+    m.update(peak_force_kN=float(abs(ld[i, 1]) / 1e3), ux_at_peak_mm=float(ld[i, 2] * 1e3),
+             max_ux_mm=float(np.abs(ld[:, 2]).max() * 1e3),
+             inelastic=int(run.last("f_m[8]")), seconds=round(time.time() - t0, 1))
+    return m
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="python3 -m calibrate rcwalls", description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("kind", choices=["rcwalls"])
+    ap.add_argument("--only", nargs="*", default=None, metavar="VARIANT",
+                    help="variants to run (default all): " + "; ".join(VARIANTS))
+    ap.add_argument("--record", default=str(ROOT / "docs" / "figures" / "rc_walls_materials.json"))
+    args = ap.parse_args(argv)
+    names = args.only if args.only else list(VARIANTS)
+    bad = [n for n in names if n not in VARIANTS]
+    if bad:
+        raise SystemExit(f"calibrate rcwalls: unknown variant(s) {bad}; known: {list(VARIANTS)}")
+    top = Path(tempfile.mkdtemp(prefix="rcwalls_"))
+    rec = dict(date=time.strftime("%Y-%m-%d"), ranks=1, lammps_version=mt.LAMMPS_VERSION,
+               results={})
+    for k, n in enumerate(names):
+        rec["results"][n] = dict(variables=VARIANTS[n])
+        for deck in DECKS:
+            wd = top / f"v{k}_{deck}"
+            wd.mkdir()
+            m = run_one(deck, wd, VARIANTS[n])
+            rec["results"][n][deck] = m
+            print(f"{n:34s} {deck:14s} " + ", ".join(f"{a} {b:.4g}" if isinstance(b, float)
+                                                      else f"{a} {b}" for a, b in m.items()),
+                  flush=True)
+        Path(args.record).write_text(json.dumps(rec, indent=1) + "\n")
+    print(f"wrote {args.record}")
+    return rec
