@@ -44,3 +44,35 @@ def test_shipped_geometries_are_what_the_generator_writes(tmp_path):
     virtual.write_geometries(tmp_path)
     for name in ("data.bar", "bar.scene.in", "data.pullout", "pullout.scene.in"):
         assert (tmp_path / name).read_text() == (virtual.VDIR / name).read_text(), name
+
+
+def test_shipped_bar_scenes_carry_their_interface_bond_count():
+    """s_nif of the rc_wall includes (materials.in: the bar surface per
+    interface bond) is the count of the data file: type-5 bonds per bar disc
+    that has any (scenes.builder.interface_bonds_per_bar_disc)."""
+    import re
+
+    import numpy as np
+    from mortar_analysis.datafile import read_data
+    from scenes.builder import interface_bonds_per_bar_disc
+    for deck, stem in (("rc_wall", "rc_wall"), ("rc_wall", "rc_wall.small"),
+                       ("rc_wall_short", "rc_wall_short"), ("rc_wall_short", "rc_wall_short.small")):
+        top = read_data(mt.ROOT / "inputs" / deck / f"data.{stem}", use_mdanalysis=False)
+        index = {int(i): k for k, i in enumerate(top.ids)}
+        bonds = np.array([[index[int(i)], index[int(j)], int(t)]
+                          for (i, j), t in zip(top.bonds, top.bond_types)])
+        types = np.asarray(top.types)
+        n5 = int(np.sum(bonds[:, 2] == 5))
+        bar = np.unique(bonds[bonds[:, 2] == 5][:, :2].ravel())
+        bar = bar[types[bar] == 5]
+        nif = interface_bonds_per_bar_disc(types, bonds)
+        assert nif == pytest.approx(n5 / len(bar))
+        inc = (mt.ROOT / "inputs" / deck / f"{stem}.scene.in").read_text()
+        assert float(re.search(r"s_nif equal (\S+)", inc).group(1)) == pytest.approx(nif, rel=1e-8)
+
+
+def test_rcwalls_unknown_variant(tmp_path):
+    with pytest.raises(SystemExit) as exc:
+        calibrate_main(["rcwalls", "--only", "nonsense", "--record", str(tmp_path / "r.json")])
+    assert "unknown variant" in str(exc.value) and "table" in str(exc.value)
+    assert not (tmp_path / "r.json").exists()
