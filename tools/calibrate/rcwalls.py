@@ -32,6 +32,27 @@ VARIANTS = {
 DECKS = ("rc_wall", "rc_wall_short")
 
 
+def interface_force_ratio(wd, name, variables) -> float:
+    """Largest |fs| / Fmax_b of the interface bonds (type 5) over the bond
+    snapshots of a run (bonds.*.dump: id1 id2 x y fn fs type), Fmax_b =
+    tau_max psurf_s db / n_if of materials.in; nan for the old interface."""
+    from .virtual import table_value
+    if float(variables.get("bslip_s", 1)) == 0:
+        return float("nan")
+    sv = ec.scene_vars(name)
+    fcm = float(variables.get("fcm_c", table_value("fcm_c")))
+    psurf = float(variables.get("psurf_s", table_value("psurf_s")))
+    fmax = 2.5e6 * fcm ** 0.5 * psurf * sv["db"] / sv["nif"]
+    worst = 0.0
+    for f in ec.dump_files(wd, "bonds"):
+        rows = np.loadtxt(f, skiprows=9, ndmin=2)
+        if len(rows):
+            iface = rows[rows[:, 6] == 5]
+            if len(iface):
+                worst = max(worst, float(np.abs(iface[:, 5]).max()))
+    return worst / fmax
+
+
 def run_one(name, wd, variables):
     text = (ec.INPUTS / name / f"in.{name}").read_text()
     var = dict(small=1, sdir=ec.INPUTS / name)
@@ -44,6 +65,13 @@ def run_one(name, wd, variables):
     m.update(peak_force_kN=float(abs(ld[i, 1]) / 1e3), ux_at_peak_mm=float(ld[i, 2] * 1e3),
              max_ux_mm=float(np.abs(ld[:, 2]).max() * 1e3),
              inelastic=int(run.last("f_m[8]")), seconds=round(time.time() - t0, 1))
+    # on the rising branch F = Fmax (s/s1)^alpha: the slip of that force
+    # (an estimate at the snapshots; >= 1 means the plateau was reached)
+    m["interface_fs_over_fmax"] = interface_force_ratio(wd, name, variables)
+    from .virtual import table_value
+    r = m["interface_fs_over_fmax"]
+    m["interface_slip_estimate_mm"] = (1e3 * table_value("s1_s") * r ** (1 / table_value("al_s"))
+                                       if r == r and r < 1 else float("nan"))
     return m
 
 
@@ -62,6 +90,8 @@ def main(argv=None):
     top = Path(tempfile.mkdtemp(prefix="rcwalls_"))
     rec = dict(date=time.strftime("%Y-%m-%d"), ranks=1, lammps_version=mt.LAMMPS_VERSION,
                results={})
+    if Path(args.record).exists():       # --only: update the variants run, keep the others
+        rec["results"] = json.loads(Path(args.record).read_text()).get("results", {})
     for k, n in enumerate(names):
         rec["results"][n] = dict(variables=VARIANTS[n])
         for deck in DECKS:
