@@ -2,9 +2,9 @@
 inputs/rc_wall_short, -var small 1, 1 rank) with the material table and
 variants of its steel and interface variables, measured as
 tests/lammps/test_experiments_rc_wall.py measures them (experiments_common),
-plus the peak load, the bonds with inelastic history (f_m[8]) and, in the
-runs with the old brittle interface (bslip_s 0, so that only steel bonds can
-have history), the bars' yielded bonds.  Record: docs/figures/rc_walls_materials.json
+plus the bonds with inelastic history (f_m[8]), the steel bonds with plastic
+elongation at the end (fix mortar's bond list, column n1, dumped after the
+deck's last step) and the largest interface force / Fmax_b.  Record: docs/figures/rc_walls_materials.json
 (docs/materials.md, "The RC walls with the new steel and interface").
 """
 from __future__ import annotations
@@ -30,6 +30,21 @@ VARIANTS = {
     "pushover, bslip_s 0": dict(load="ramp", udrift=5e-3, bslip_s=0),
 }
 DECKS = ("rc_wall", "rc_wall_short")
+HISTORY_DUMP = """
+undump          atoms
+undump          bonds
+dump            hist all local ${nbonds} hist.*.dump f_m_bonds[7] f_m_bonds[8] f_m_bonds[10]
+dump_modify     hist first yes
+run             0 post no
+"""
+
+
+def steel_yielded(wd) -> int:
+    """Steel bonds (type 4) with plastic elongation (n1 != 0) in the last
+    history snapshot hist.*.dump (columns: type, n1, s1)."""
+    files = ec.dump_files(wd, "hist")
+    rows = np.loadtxt(files[-1], skiprows=9, ndmin=2)
+    return int(np.sum((rows[:, 0] == 4) & (rows[:, 1] != 0))) if len(rows) else 0
 
 
 def interface_force_ratio(wd, name, variables) -> float:
@@ -54,7 +69,10 @@ def interface_force_ratio(wd, name, variables) -> float:
 
 
 def run_one(name, wd, variables):
-    text = (ec.INPUTS / name / f"in.{name}").read_text()
+    # the deck as it is, plus a last snapshot of the bond histories (fix
+    # mortar's bond list, current at the deck's last step: a multiple of
+    # nbonds): type and n1 (steel: plastic elongation; bond-slip: 0)
+    text = (ec.INPUTS / name / f"in.{name}").read_text() + HISTORY_DUMP
     var = dict(small=1, sdir=ec.INPUTS / name)
     var.update(variables)
     t0 = time.time()
@@ -64,7 +82,8 @@ def run_one(name, wd, variables):
     m = ec.rc_wall_measures(wd, name)
     m.update(peak_force_kN=float(abs(ld[i, 1]) / 1e3), ux_at_peak_mm=float(ld[i, 2] * 1e3),
              max_ux_mm=float(np.abs(ld[:, 2]).max() * 1e3),
-             inelastic=int(run.last("f_m[8]")), seconds=round(time.time() - t0, 1))
+             inelastic=int(run.last("f_m[8]")), steel_yielded=steel_yielded(wd),
+             seconds=round(time.time() - t0, 1))
     # on the rising branch F = Fmax (s/s1)^alpha: the slip of that force
     # (an estimate at the snapshots; >= 1 means the plateau was reached)
     m["interface_fs_over_fmax"] = interface_force_ratio(wd, name, variables)
