@@ -242,6 +242,53 @@ inline double bond_slip_shear(const BondSlip &p, double us, BondSlipState &s,
 }
 
 // ---------------------------------------------------------------------------
+// 5. Crushing (bond_coeff ... tension Ft gn G crush Fc crushslope h).
+//
+// The normal softening of 1. in tension, and in compression a plastic
+// shortening q >= 0 of the bond: elastic with kn up to the crushing force
+// |fn| = Fc, then the tangent slope h kn (linear isotropic hardening,
+// 0 <= h < 1, plastic modulus H = kn h / (1 - h); h = 0 is perfectly
+// plastic). Return mapping of 1D isotropic hardening (Simo & Hughes,
+// Computational Inelasticity, box 1.3):
+//   trial f = kn (d + q);  if -f > Fc + H q:  dq = (-f - Fc - H q)/(kn + H),
+//   q += dq, f = kn (d + q).
+// Unloading is elastic with kn from the shortened length; the opening of
+// the softening law is measured from there (d + q), so a crushed bond
+// cracks at its own Ft and G. The plastic work (Fc + H (q + dq/2)) dq is
+// dissipated (isotropic hardening stores nothing). A mesoscale stand-in for
+// the compressive damage of the mortar between two aggregates, as the
+// compressive boundary of the facets of Cusatis et al.'s lattice discrete
+// particle model (Cem. Concr. Compos. 33 (2011) 881-890): it is what bends
+// a bonded packing's compression curve before its peak (docs/materials.md).
+struct Crushing {
+  double kn = 0.0;       // force/distance
+  double fc = 0.0;       // crushing force, > 0
+  double slope = 0.0;    // h: hardening tangent / kn, in [0, 1)
+};
+
+struct CrushResult {
+  double dq;             // this step's plastic shortening
+  double dissipated;     // its plastic work
+};
+
+inline double hardening_modulus(double kn, double h) { return kn * h / (1.0 - h); }
+
+// Advances the plastic shortening q at opening d (flow = false: no flow,
+// the trial state, as for softening_shear).
+MORTAR_INLINE CrushResult crushing_flow(const Crushing &p, double d, double &q,
+                                        bool flow_allowed = true)
+{
+  const double H = hardening_modulus(p.kn, p.slope);
+  const double trial = p.kn * (d + q);
+  const double capacity = p.fc + H * q;
+  const double excess = -trial - capacity;
+  const bool flows = flow_allowed && excess > 0.0;
+  const double dq = flows ? excess * (1.0 / (p.kn + H)) : 0.0;    // a per-type reciprocal
+  q = q + dq;
+  return {dq, flows ? (capacity + 0.5 * H * dq) * dq : 0.0};
+}
+
+// ---------------------------------------------------------------------------
 // Dissipation of the laws (energy taken out of a bond irreversibly, for
 // the energy balance work = stored + dissipated; dashpots not included).
 
@@ -290,7 +337,7 @@ MORTAR_INLINE double softening_dissipation(const SofteningConstants &p, double d
 // The laws of one bond type, as bond_coeff's keywords choose them, and one
 // step of a bond under them (the engines' path for the types that use any).
 
-enum class NormalLaw : int { brittle = 0, softening = 1, steel = 2 };
+enum class NormalLaw : int { brittle = 0, softening = 1, steel = 2, crushing = 3 };
 enum class ShearLaw : int { brittle = 0, softening = 1, bond_slip = 2 };
 
 struct Laws {
@@ -299,6 +346,8 @@ struct Laws {
   double gn = 0.0;                     // normal work of separation (softening)
   double fy = 0.0, harden = 0.0;       // steel: yield force, tangent slope / kn
   double rupture = HUGE_VAL;           // steel: rupture strain
+  double crush = HUGE_VAL;             // crushing: compressive yield force
+  double crush_slope = 0.0;            // crushing: hardening tangent / kn
   double gs = 0.0;                     // shear work of separation (softening)
   BondSlip slip;                       // bond-slip envelope (its ks is the bond's)
   bool inelastic() const { return normal != NormalLaw::brittle || shear != ShearLaw::brittle; }
@@ -306,6 +355,8 @@ struct Laws {
 
 // The four history values of a bond beyond r0 and us, by law:
 //   normal softening: NORMAL_A = largest opening dmax
+//   crushing:         NORMAL_A = dmax (of the opening from the crushed
+//                     length), NORMAL_B = plastic shortening q
 //   steel:            NORMAL_A = plastic elongation dp, NORMAL_B = back force
 //   shear softening:  SHEAR_A = plastic slip sp, SHEAR_B = accumulated |slip| kappa
 //   bond-slip:        SHEAR_A = plastic slip sp, SHEAR_B = largest |slip| smax
@@ -355,7 +406,16 @@ MORTAR_INLINE LawPart normal_part_of(const Laws &laws, const Springs &k, const S
                               double r0, InelasticState &h)
 {
   LawPart out;
-  if (N == NormalLaw::softening) {
+  if (N == NormalLaw::softening || N == NormalLaw::crushing) {
+    // crushing first: the softening then sees the opening from the
+    // shortened length (d itself without crushing)
+    double crushed = 0.0;
+    if (N == NormalLaw::crushing) {
+      double q = h.normal_b;
+      crushed = crushing_flow(Crushing{k.kn, laws.crush, laws.crush_slope}, d, q, FLOW).dissipated;
+      h.normal_b = q;
+      d = d + q;
+    }
     // softening_normal and softening_normal_dissipation with their shared
     // terms computed once (the falling branch at the opening reached is the
     // force's secant and the dissipation's envelope) and no nested selects:
@@ -373,7 +433,7 @@ MORTAR_INLINE LawPart normal_part_of(const Laws &laws, const Springs &k, const S
     h.normal_a = reached <= p.d0 ? 0.0 : reached;
     out.force = fn;
     out.energy = 0.5 * fn * d;    // secant (or kn in compression): F d / 2
-    out.dissipated = softening_dissipation(p, reached, fall) - before;
+    out.dissipated = softening_dissipation(p, reached, fall) - before + crushed;
     out.broken = reached >= p.du;
   } else if (N == NormalLaw::steel) {
     const Steel p{k.kn, laws.fy, laws.harden, laws.rupture};
@@ -453,11 +513,13 @@ template <NormalLaw N>
 MORTAR_INLINE LawPart normal_elastic_of(const Laws &laws, const Springs &k, const Strength &s,
                                         double d, double r0, LaneFlag &elastic)
 {
-  if (N == NormalLaw::softening) {
+  if (N == NormalLaw::softening || N == NormalLaw::crushing) {
     const SofteningConstants p = softening_constants(NormalSoftening{k.kn, s.tension, laws.gn});
     LawPart out;
     // dmax 0: the opening reached is max(d, 0), at most d0 and short of du
     elastic = (d <= p.d0) & (d < p.du) & (0.0 < p.du);
+    // q 0: crushing_flow's test, -kn d - Fc > 0 (infinite Fc of softening: never)
+    if (N == NormalLaw::crushing) elastic = elastic & !(-(p.kn * d) - laws.crush > 0.0);
     out.force = p.kn * d;           // the secant is kn below d0 (and in compression)
     out.energy = 0.5 * out.force * d;
     out.dissipated = 0.0;           // D(0) - D(0)
@@ -611,6 +673,7 @@ inline auto dispatch_laws(const Laws &laws, F f)
   };
   if (laws.normal == NormalLaw::softening) return with_normal(NormalTag<NormalLaw::softening>());
   if (laws.normal == NormalLaw::steel) return with_normal(NormalTag<NormalLaw::steel>());
+  if (laws.normal == NormalLaw::crushing) return with_normal(NormalTag<NormalLaw::crushing>());
   return with_normal(NormalTag<NormalLaw::brittle>());
 }
 

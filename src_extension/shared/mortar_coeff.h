@@ -39,12 +39,14 @@ struct BondCoeff {
 
 // The keywords bond_coeff accepts, for the messages.
 constexpr const char *kCoeffKeywords =
-    "kn ks vp vs tension cohesion friction damp gn gs yield harden rupture bondslip s1 s2 s3 "
-    "residual shape";
-constexpr int kCoeffDoubles = 23;    // size of the binary form (pack_coeff)
+    "kn ks vp vs tension cohesion friction damp gn crush crushslope gs yield harden rupture "
+    "bondslip s1 s2 s3 residual shape";
+constexpr int kCoeffDoubles = 25;    // size of the binary form (pack_coeff)
 // First value of the binary form: its layout (restart files of the styles
 // before the inelastic laws start with 0 or 1 there).
-constexpr double kCoeffFormat = 2.0;
+// 3: with the crushing law (2: the laws of issue 11; such files are refused
+// with the message of unpack_coeff).
+constexpr double kCoeffFormat = 3.0;
 
 inline std::string number_text(double v)
 {
@@ -71,8 +73,8 @@ inline double parse_value(const std::string &where, const std::string &key,
 
 inline bool is_law_keyword(const std::string &key)
 {
-  for (const char *k : {"gn", "gs", "yield", "harden", "rupture", "bondslip", "s1", "s2", "s3",
-                         "residual", "shape"})
+  for (const char *k : {"gn", "crush", "crushslope", "gs", "yield", "harden", "rupture",
+                         "bondslip", "s1", "s2", "s3", "residual", "shape"})
     if (key == k) return true;
   return false;
 }
@@ -108,6 +110,19 @@ inline Laws parse_laws(const std::string &where,
                                "the peak of the softening law");
     laws.normal = NormalLaw::softening;
     laws.gn = positive("gn");
+  }
+  if (given("crush")) {
+    if (!given("gn"))
+      throw InputError(where + ": crush (compressive crushing) extends the normal softening: "
+                               "give 'tension Ft gn G' too");
+    laws.normal = NormalLaw::crushing;
+    laws.crush = positive("crush");
+    laws.crush_slope = value("crushslope", 0.0);
+    if (!(laws.crush_slope >= 0.0 && laws.crush_slope < 1.0))
+      throw InputError(where + ": crushslope must be in [0, 1) (the hardening slope of the "
+                               "crushing over kn), got " + number_text(laws.crush_slope));
+  } else if (given("crushslope")) {
+    throw InputError(where + ": crushslope belongs to the crushing law: give 'crush Fc' too");
   }
   if (given("yield")) {
     if (given("gn"))
@@ -178,7 +193,7 @@ inline Laws parse_laws(const std::string &where,
 inline std::string law_problem(const BondCoeff &c, const Springs &k)
 {
   const Laws &laws = c.laws;
-  if (laws.normal == NormalLaw::softening &&
+  if ((laws.normal == NormalLaw::softening || laws.normal == NormalLaw::crushing) &&
       laws.gn < smallest_work_of_separation(k.kn, c.strength.tension))
     return "gn " + number_text(laws.gn) + " is below Ft^2/(2 kn) = " +
            number_text(smallest_work_of_separation(k.kn, c.strength.tension)) +
@@ -284,7 +299,10 @@ inline std::string coeff_text(const BondCoeff &c)
        number_text(c.strength.cohesion) + " friction " + number_text(c.strength.friction) +
        " damp " + number_text(c.damp);
   const Laws &laws = c.laws;
-  if (laws.normal == NormalLaw::softening) s += " gn " + number_text(laws.gn);
+  if (laws.normal == NormalLaw::softening || laws.normal == NormalLaw::crushing)
+    s += " gn " + number_text(laws.gn);
+  if (laws.normal == NormalLaw::crushing)
+    s += " crush " + number_text(laws.crush) + " crushslope " + number_text(laws.crush_slope);
   if (laws.normal == NormalLaw::steel)
     s += " yield " + number_text(laws.fy) + " harden " + number_text(laws.harden) + " rupture " +
          number_text(laws.rupture);
@@ -306,7 +324,8 @@ inline void pack_coeff(const BondCoeff &c, double *out)
                                    c.strength.tension, c.strength.cohesion, c.strength.friction,
                                    static_cast<double>(l.normal), static_cast<double>(l.shear),
                                    l.gn, l.fy, l.harden, l.rupture, l.gs, l.slip.fmax, l.slip.s1,
-                                   l.slip.s2, l.slip.s3, l.slip.fres, l.slip.alpha};
+                                   l.slip.s2, l.slip.s3, l.slip.fres, l.slip.alpha, l.crush,
+                                   l.crush_slope};
   for (int k = 0; k < kCoeffDoubles; k++) out[k] = v[k];
 }
 
@@ -343,6 +362,8 @@ inline BondCoeff unpack_coeff(const double *in)
   l.slip.s3 = in[20];
   l.slip.fres = in[21];
   l.slip.alpha = in[22];
+  l.crush = in[23];
+  l.crush_slope = in[24];
   return c;
 }
 

@@ -195,7 +195,7 @@ MORTAR_INLINE LaneFlag evaluate_lane_laws(LawChunk &out, int c, bool active, dou
   // store of an unchanged value also stops the vectoriser)
   if (!ELASTIC) {
     if (N != NormalLaw::brittle) h0 = commit ? h.normal_a : h_in.normal_a;
-    if (N == NormalLaw::steel) h1 = commit ? h.normal_b : h_in.normal_b;
+    if (N == NormalLaw::steel || N == NormalLaw::crushing) h1 = commit ? h.normal_b : h_in.normal_b;
     if (S != ShearLaw::brittle) {
       h2 = commit ? h.shear_a : h_in.shear_a;
       h3 = commit ? h.shear_b : h_in.shear_b;
@@ -216,7 +216,7 @@ MORTAR_INLINE LaneFlag evaluate_lane_laws(LawChunk &out, int c, bool active, dou
   if (ELASTIC) {
     // the history the laws use is zero (the elastic lane assumes it)
     const bool no_history = (N == NormalLaw::brittle || h_in.normal_a == 0.0) &
-                            (N != NormalLaw::steel || h_in.normal_b == 0.0) &
+                            ((N != NormalLaw::steel && N != NormalLaw::crushing) || h_in.normal_b == 0.0) &
                             (S == ShearLaw::brittle || (h_in.shear_a == 0.0) & (h_in.shear_b == 0.0));
     const LaneFlag leaves = no_history ? (elastic != 0 ? 0 : LawChunk::not_elastic) : LawChunk::not_elastic;
     code |= state >= 0 ? leaves : 0;

@@ -64,6 +64,28 @@ class Softening:
         return 0.5 * self.ft * self.d0 + 0.5 * (self.ft + f) * (self.dmax - self.d0) - 0.5 * f * self.dmax
 
 
+class Crushing(Softening):
+    """Softening in tension from the crushed length d + q; in compression
+    elastic to Fc, then plastic shortening q with the tangent h kn."""
+
+    def __init__(self, kn, ft, g, fc, h):
+        super().__init__(kn, ft, g)
+        self.fc, self.H = fc, kn * h / (1 - h)
+        self.q = self.crushed = 0.0
+
+    def step(self, d):
+        trial = self.kn * (d + self.q)
+        cap = self.fc + self.H * self.q
+        if -trial > cap:
+            dq = (-trial - cap) / (self.kn + self.H)
+            self.crushed += (cap + 0.5 * self.H * dq) * dq
+            self.q += dq
+        return super().step(d + self.q)
+
+    def dissipated(self):
+        return super().dissipated() + self.crushed
+
+
 class Steel:
     """Elastic, then linear kinematic hardening with tangent h kn."""
 
@@ -193,6 +215,33 @@ def test_normal_softening_path(wd):
     assert fn.min() == pytest.approx(-kn * 1e-3, rel=1e-6)
     recs = mt.parse_breaklog(wd / "breaks.log")
     assert len(recs) == 1 and recs[0]["mode"] == "tension"
+
+
+def test_crushing_path(wd):
+    """Crush, open into softening from the crushed length, close (elastic
+    within the hardened capacity), open to separation."""
+    kn, ft, g, fc, h = 1000.0, 2.0, 0.01, 5.0, 0.2
+    run, d, us, fn, fs = run_path(wd, *case("crushing"))
+    law = Crushing(kn, ft, g, fc, h)
+    brk = first_break_row(run)
+    assert brk is not None
+    for k in range(brk):
+        assert fn[k] == pytest.approx(law.step(d[k]), rel=1e-9, abs=1e-12), k
+        assert run.col("f_m[7]")[k] == pytest.approx(law.dissipated(), rel=1e-9, abs=1e-15), k
+        # f_m[8]: history once crushed (q > 0) or damaged
+        assert run.col("f_m[8]")[k] == (1 if law.q > 0 or law.dmax > law.d0 else 0), k
+    # crushed on the hardening line: |fn| = Fc + h kn (|d| - Fc/kn) at the deepest point
+    deepest = int(np.argmin(d[:brk]))
+    assert -fn[deepest] == pytest.approx(fc + h * kn * (-d[deepest] - fc / kn), rel=1e-6)
+    assert law.q == pytest.approx((-d[deepest] - fc / kn) * (1 - h), rel=1e-6)
+    # the second closing stayed inside the hardened capacity: no more crushing
+    # cracked at Ft from the shortened length, separated at du - q (in tension)
+    assert fn[:brk].max() == pytest.approx(ft, rel=1e-3)
+    law.step(d[brk])
+    assert law.broken() and d[brk - 1] + law.q < law.du <= d[brk] + law.q
+    assert run.col("f_m[3]")[-1] == 1 and run.col("f_m[4]")[-1] == 0
+    # dissipated: G and the plastic work of the crushing
+    assert run.col("f_m[7]")[-1] == pytest.approx(g + law.crushed, rel=1e-9)
 
 
 def test_shear_softening_under_compression(wd):
@@ -412,6 +461,10 @@ run 0
     ("kn 1000 ks 500 bondslip 10 s1 1 s2 2 s3 5 residual 11", "residual must be in [0, Fmax]"),
     ("kn 1000 ks 500 s3 5", "give 'bondslip Fmax' too"),
     ("kn 1000 ks 500 tension 2 gn 0.1 gn 0.2", "keyword 'gn' is given twice"),
+    ("kn 1000 ks 500 tension 2 crush 5", "crush (compressive crushing) extends the normal softening"),
+    ("kn 1000 ks 500 tension 2 gn 0.1 crush 0", "crush must be a finite number > 0"),
+    ("kn 1000 ks 500 tension 2 gn 0.1 crush 5 crushslope 1", "crushslope must be in [0, 1)"),
+    ("kn 1000 ks 500 tension 2 gn 0.1 crushslope 0.1", "give 'crush Fc' too"),
 ])
 def test_bad_law_keywords(wd, coeff, words):
     msg = mt.expect_error(path_deck(coeff, [(0, 0, 1)]), wd, files=two_discs())

@@ -160,6 +160,49 @@ TEST(BondSlip, ElasticUnloadingAndDamageKeptOnReversal)
   EXPECT_NEAR(bond_slip_shear(p, 1.5, s), at, 1e-9);    // and the capacity the first way too
 }
 
+// ---- crushing ----------------------------------------------------------------
+
+TEST(Crushing, ElasticHardeningUnloadingAndReloading)
+{
+  const Crushing p{1000.0, 5.0, 0.2};    // dc = Fc/kn = 0.005; tangent 200, H = 250
+  double q = 0.0;
+  // elastic up to Fc
+  EXPECT_EQ(crushing_flow(p, -0.005, q).dq, 0.0);
+  EXPECT_EQ(q, 0.0);
+  // on the hardening line: |f| = Fc + h kn (|d| - dc)
+  for (double d : {-0.006, -0.01, -0.02}) {
+    crushing_flow(p, d, q);
+    EXPECT_NEAR(-1000.0 * (d + q), 5.0 + 200.0 * (-d - 0.005), 1e-9) << d;
+  }
+  const double q_end = q;    // (|d| - dc) (1 - h): 0.012
+  EXPECT_NEAR(q_end, 0.015 * 0.8, 1e-12);
+  // unloading is elastic from the shortened length; so is reloading up to the
+  // hardened capacity Fc + H q
+  for (double d : {-0.015, -0.005, 0.0, -0.01})
+    EXPECT_EQ(crushing_flow(p, d, q).dq, 0.0) << d;
+  EXPECT_EQ(q, q_end);
+  crushing_flow(p, -0.021, q);
+  EXPECT_NEAR(-1000.0 * (-0.021 + q), 5.0 + 200.0 * (0.021 - 0.005), 1e-9);
+  // flow = false: the trial state
+  double q2 = q;
+  EXPECT_EQ(crushing_flow(p, -0.05, q2, false).dq, 0.0);
+  EXPECT_EQ(q2, q);
+}
+
+TEST(Crushing, PerfectPlasticityAndPlasticWork)
+{
+  const Crushing p{1000.0, 5.0, 0.0};
+  double q = 0.0, dissipated = 0.0;
+  for (int n = 1; n <= 1000; n++) dissipated += crushing_flow(p, -0.02 * n / 1000, q).dissipated;
+  EXPECT_NEAR(q, 0.015, 1e-12);                   // |d| - Fc/kn
+  EXPECT_NEAR(dissipated, 5.0 * 0.015, 1e-12);    // Fc q
+  const Crushing hard{1000.0, 5.0, 0.2};
+  double qh = 0.0, wh = 0.0;
+  for (int n = 1; n <= 1000; n++) wh += crushing_flow(hard, -0.02 * n / 1000, qh).dissipated;
+  // int_0^q (Fc + H q') dq' = Fc q + H q^2 / 2, exact step by step
+  EXPECT_NEAR(wh, 5.0 * qh + 0.5 * hardening_modulus(1000.0, 0.2) * qh * qh, 1e-12);
+}
+
 // ---- one bond under its laws (evaluate_inelastic) ---------------------------
 
 namespace {
@@ -244,6 +287,49 @@ TEST(Laws, NormalSofteningBalanceAndSeparation)
   EXPECT_NEAR(b.dissipated, laws.gn, 1e-12);    // all of G once separated
   EXPECT_NEAR(b.work, b.energy + b.dissipated, 1e-6 * laws.gn);
   EXPECT_TRUE(normal_part(laws, k, s, 0.0101, 1.0, h).broken);
+}
+
+TEST(Laws, CrushingThenCrackingFromTheShortenedLength)
+{
+  Laws laws;
+  laws.normal = NormalLaw::crushing;
+  laws.gn = 0.01;
+  laws.crush = 5.0;
+  laws.crush_slope = 0.2;
+  const Springs k{1000.0, 500.0, 0.0, 0.0};
+  const Strength s{2.0, kInfinity, 0.0};
+  InelasticState h;
+  // crush, open into softening (d + q = 0.006), crush further, unload
+  const Balance b = balance_along(legs({-0.02, -0.006, -0.03, -0.024}, 4000), [&](double d) {
+    return normal_part(laws, k, s, d, 1.0, h);
+  });
+  EXPECT_NEAR(b.work, b.energy + b.dissipated, 1e-6 * b.work);
+  EXPECT_NEAR(h.normal_b, 0.025 * 0.8, 1e-12);    // (0.03 - dc) (1 - h)
+  EXPECT_NEAR(h.normal_a, 0.006, 1e-12);           // the opening reached, from the crushed length
+  // a bond crushed once (q = 0.012): the softening law at d + q, with its
+  // peak Ft at d = d0 - q and the separation at du - q
+  InelasticState once;
+  normal_part(laws, k, s, -0.02, 1.0, once);
+  const double q = once.normal_b;
+  EXPECT_NEAR(q, 0.012, 1e-12);
+  InelasticState at = once;
+  EXPECT_NEAR(normal_part(laws, k, s, 0.002 - q, 1.0, at).force, 2.0, 1e-9);
+  EXPECT_FALSE(normal_part(laws, k, s, 0.0099 - q, 1.0, at).broken);
+  EXPECT_TRUE(normal_part(laws, k, s, 0.0101 - q, 1.0, at).broken);
+  // without crush the same keywords are the softening law, bit for bit
+  Laws soft = laws;
+  soft.normal = NormalLaw::softening;
+  Laws unlimited = laws;
+  unlimited.crush = kInfinity;
+  for (double d : {-0.05, -0.001, 0.0, 0.001, 0.004, 0.02}) {
+    InelasticState ha, hb;
+    const LawPart a = normal_part(soft, k, s, d, 1.0, ha);
+    const LawPart c = normal_part(unlimited, k, s, d, 1.0, hb);
+    EXPECT_EQ(a.force, c.force) << d;
+    EXPECT_EQ(a.energy, c.energy) << d;
+    EXPECT_EQ(a.dissipated, c.dissipated) << d;
+    EXPECT_EQ(hb.normal_b, 0.0) << d;
+  }
 }
 
 TEST(Laws, SteelBalanceOverACycle)
@@ -367,6 +453,13 @@ template <NormalLaw N, ShearLaw S> void check_elastic_lane(const Laws &laws)
   EXPECT_GT(inelastic_seen, 100);
 }
 
+Laws both_with(Laws laws)
+{
+  laws.shear = ShearLaw::softening;
+  laws.gs = 10.0;
+  return laws;
+}
+
 TEST(Laws, ElasticLaneIsTheFullStepWhileElastic)
 {
   Laws soft;
@@ -386,6 +479,12 @@ TEST(Laws, ElasticLaneIsTheFullStepWhileElastic)
   steel.fy = 10.0;
   steel.harden = 0.05;
   check_elastic_lane<NormalLaw::steel, ShearLaw::brittle>(steel);
+  Laws crush = soft;
+  crush.normal = NormalLaw::crushing;
+  crush.crush = 30.0;
+  crush.crush_slope = 0.1;
+  check_elastic_lane<NormalLaw::crushing, ShearLaw::brittle>(crush);
+  check_elastic_lane<NormalLaw::crushing, ShearLaw::softening>(both_with(crush));
   Laws slip;
   slip.shear = ShearLaw::bond_slip;
   slip.slip = BondSlip{0.0, 10.0, 0.1, 0.2, 0.5, 4.0, 0.4};

@@ -55,6 +55,10 @@ LAWS = {
     "bondslip": LawCase("bond-slip: bondslip 10 s1 0.01 s2 0.02 s3 0.05 residual 4 (ks 1e4)",
                         "kn 1000 ks 10000 bondslip 10 s1 0.01 s2 0.02 s3 0.05 residual 4 shape 0.4",
                         ((0, 1e-4, 350), (0, -1e-4, 50), (0, 1e-4, 300)), "shear"),
+    "crushing": LawCase("crushing: tension 2 gn 0.01 crush 5 crushslope 0.2 (kn 1000)",
+                        "kn 1000 ks 500 tension 2 gn 0.01 crush 5 crushslope 0.2",
+                        ((-1e-4, 0, 200), (1e-4, 0, 140), (-1e-4, 0, 100), (1e-4, 0, 200)),
+                        "normal"),
 }
 
 

@@ -24,7 +24,11 @@ def main(argv: list[str] | None = None) -> int:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(2, 2, figsize=(10, 7.5))
+    ncols = 3
+    nrows = -(-len(LAWS) // ncols)
+    fig, axes = plt.subplots(nrows, ncols, figsize=(13.5, 3.75 * nrows), squeeze=False)
+    for ax in axes.flat[len(LAWS):]:
+        ax.set_visible(False)
     with tempfile.TemporaryDirectory() as tmp:
         base = args.workdir or Path(tmp)
         for n, (name, case) in enumerate(LAWS.items(), start=1):
