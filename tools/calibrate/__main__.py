@@ -22,11 +22,13 @@ strain / fc), and updates
            failure by tension breaks), cr is kept and this is reported
   kg_c  <- kg_c GF_target / GF                     (GF ~ work of separation
            of the bonds a crack cuts, G_n = kg_c gf_c dmean)   [softening]
-  kgs_c <- kgs_c x 2 while the compression curve misses one of its shape
-           targets (peak strain, secant ratio, post-peak stress), else kept
-           (G_s = kgs_c gf2_c dmean: the shear energy is what lets the bonds
-           slide before they break; no scaling law is known, so a
-           doubling)                                              [softening]
+  crush_c <- 0.85 crush_c while the secant modulus at the compression peak is
+           above 0.7 x the initial modulus (the crushing force of the bonds /
+           Ft, bond_coeff crush: a lower one crushes more bonds before the
+           peak and bends the curve; crs_c, its hardening slope, is kept:
+           docs/materials.md has the sweep that chose both)   [softening]
+  kgs_c    kept (the shear energy never acts in these tests: every bond
+           that breaks in compression breaks in tension)
 
 and writes the result to inputs/materials/calibrated.in (range 1.1) or
 calibrated.r15.in (range 1.5; index variables, included first by
@@ -51,7 +53,7 @@ TARGET = dict(E=27.5e9, nu=0.2, ft=2.5e6, fc=30e6)
 # C25/30, fib MC2010 Table 5.1-2 / EN 1992-1-1 Table 3.1), GF 137 N/m (fib
 # MC2010 eq. 5.1-9, 73 fcm^0.18 with fcm 33 MPa), fc 30 MPa (fc/ft 11.5).
 DEFAULT_SOFT = dict(vp_c=3066.0, vs_c=2190.0, kt_c=0.403, cr_c=3.5, mu_c=0.3, kg_c=0.08,
-                    kgs_c=1.0, soft_c=1)
+                    kgs_c=1.0, soft_c=1, crush_c=6.0, crs_c=0.23)
 TARGET_SOFT = dict(E=30e9, nu=0.2, ft=2.6e6, fc=30e6, GF=137.0)
 # bands of issue 12: |value - target| <= tol, or a bound
 TOL = dict(E=3e9, nu=0.02, ft=0.2e6, GF=30.0)
@@ -146,11 +148,16 @@ def update(coef, m, tgt, history):
     new["cr_c"] = min(max(new["cr_c"], 1.0), 30.0)
     if "kg_c" in coef and "GF" in tgt and m.get("GF", 0) > 0:
         new["kg_c"] = coef["kg_c"] * tgt["GF"] / m["GF"]
-    if "kgs_c" in coef and all(k in m for k in SHAPE):
-        missed = [k for k in SHAPE if not verdict(m, tgt)[k][2]]
-        if missed:
-            new["kgs_c"] = min(coef["kgs_c"] * 2.0, 50.0)
-            new["note_kgs"] = f"compression shape misses {missed}: kgs_c doubled"
+    # the bend of the compression curve before its peak follows the crushing
+    # force of the bonds: a lower crush_c crushes more of them before the
+    # peak (docs/materials.md, the sweep); the shear energy (kgs_c) does not
+    # act there, every compression break being a tension break
+    if coef.get("crush_c", 0) > 0 and "secant_ratio" in m:
+        bound = BOUNDS["secant_ratio"][1]
+        if m["secant_ratio"] > bound:
+            new["crush_c"] = coef["crush_c"] * 0.85
+            new["note_crush"] = (f"secant ratio {m['secant_ratio']:.3f} > {bound}: crush_c "
+                                 f"{coef['crush_c']:.3g} -> {new['crush_c']:.3g}")
     return new
 
 
