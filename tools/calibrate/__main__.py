@@ -161,7 +161,7 @@ def update(coef, m, tgt, history):
     return new
 
 
-def write_include(path, coef, meas, tgt, small, history):
+def write_include(path, coef, meas, tgt, small, history, held=()):
     lines = ["# Calibrated concrete bond coefficients (written by tools/calibrate;",
              f"# {time.strftime('%Y-%m-%d')}, {'small' if small else 'default'} specimen of "
              "inputs/compression, random packing).",
@@ -170,6 +170,8 @@ def write_include(path, coef, meas, tgt, small, history):
              "# reached : " + ", ".join(f"{k} {meas[k]:.4g}" for k in tgt),
              f"# (best of the iterations; compression breaks {meas['compression_broken']})",
              f"# iterations: {len(history)}"]
+    if held:
+        lines.append("# held at their starting values (--hold): " + ", ".join(held))
     if "GF" in meas:
         v = verdict(meas, tgt)
         lines.append("# issue 12 targets: " + "; ".join(
@@ -205,6 +207,10 @@ def main(argv=None):
                          ", ".join(f"{k}={v:g}" for k, v in TARGET.items()))
     ap.add_argument("--start", nargs="*", default=[], metavar="KEY=VALUE",
                     help="starting coefficients vp_c vs_c kt_c cr_c mu_c")
+    ap.add_argument("--hold", nargs="*", default=[], metavar="KEY",
+                    help="coefficients kept at their starting value (e.g. kg_c: the bonds' "
+                         "tension energy, when the compression curve's post-peak branch is "
+                         "preferred over G_F; the record says which were held)")
     ap.add_argument("--measure-only", action="store_true", help="measure, do not adjust")
     ap.add_argument("--range", type=float, default=1.1,
                     help="interaction range of the specimen: 1.1 (data.specimen, brittle bonds) "
@@ -231,8 +237,13 @@ def main(argv=None):
     base = DEFAULT_SOFT if soft else DEFAULT
     coef = dict(base)
     for kv in args.start:
-        k, v = kv.split("=")
+        k, _, v = kv.partition("=")
+        if k not in base:
+            ap.error(f"--start {kv}: unknown coefficient {k!r} (expected one of {', '.join(base)})")
         coef[k] = float(v)
+    for k in args.hold:
+        if k not in base:
+            ap.error(f"--hold {k}: unknown coefficient (expected one of {', '.join(base)})")
     history = []
     n = 1 if args.measure_only else args.iter + 1
     for it in range(n):
@@ -253,10 +264,12 @@ def main(argv=None):
                   f"{m['tension_residual']:.3f}", flush=True)
         # the record after every iteration (a long calibration may be stopped)
         Path(record).write_text(json.dumps(dict(target=tgt, small=args.small, range=args.range,
-                                                rate=rate, wpost=args.wpost, history=history),
+                                                rate=rate, wpost=args.wpost, held=args.hold,
+                                                history=history),
                                            indent=1, default=float))
         if it < n - 1:
             new = update(coef, m, tgt, history)
+            new.update({k: coef[k] for k in args.hold})
             for k in [k for k in new if k.startswith("note")]:
                 print("  " + new.pop(k))
                 history[-1].setdefault("notes", []).append(k)
@@ -272,10 +285,11 @@ def main(argv=None):
                                                         for v in h["verdict"].values()))
     print(f"best: iteration {best['iteration']}")
     if not args.measure_only:
-        write_include(write, best["coef"], best["meas"], tgt, args.small, history)
+        write_include(write, best["coef"], best["meas"], tgt, args.small, history, args.hold)
         print(f"wrote {write}")
     Path(record).write_text(json.dumps(dict(target=tgt, small=args.small, range=args.range,
-                                            rate=rate, wpost=args.wpost, history=history),
+                                            rate=rate, wpost=args.wpost, held=args.hold,
+                                            history=history),
                                        indent=1, default=float))
     print(f"wrote {record}")
 
