@@ -8,7 +8,10 @@ r15 specimens and their material, on the small specimen (1 rank).
   dmean (inputs/materials/materials.in, docs/materials.md);
 * the direct tension test of tools/calibrate on the small r15 specimen:
   the tensile strength, the fracture energy (work of the platens per crack
-  area) and the bonds' own dissipation f_m[7] inside documented bands.
+  area) and the bonds' own dissipation f_m[7] inside documented bands;
+* its compression test: the crushing bonds (bond_coeff crush) bend the
+  curve before the peak (issue 12's secant bound and peak strain, fc/ft),
+  which the same material without crushing does not.
 """
 import re
 import sys
@@ -23,8 +26,8 @@ from calibrate.tests import run_test, scene_include  # noqa: E402
 
 
 # the small r15 specimen with calibrated.r15.in, measured (tools/calibrate.tests.run_test, 1 rank, 0.1 /s)
-SMALL_FT = 2.286e6     # Pa (default specimen: 2.50 MPa)
-SMALL_GF = 56.2        # J/m^2 (default specimen: 117.8; a size effect, docs/materials.md)
+SMALL_FT = 2.437e6     # Pa (default specimen: 2.64 MPa)
+SMALL_GF = 87.4        # J/m^2 (default specimen: 201.9; a size effect, docs/materials.md)
 
 
 def index_vars(path):
@@ -75,3 +78,32 @@ def test_tension_strength_and_fracture_energy(tension):
     # the bonds dissipate part of the platens' work (the rest: dashpots,
     # contacts, kinetic energy of the pieces), never more
     assert 0.3 * t["work"] < t["dissipated"] < t["work"]
+
+
+@pytest.fixture(scope="module")
+def compression(tmp_path_factory):
+    wd = tmp_path_factory.mktemp("compression_r15")
+    return run_test("compression", {"epost": 2e-4}, small=True, np_=1, keep=wd, range_=1.5,
+                    rate=0.1)
+
+
+@pytest.fixture(scope="module")
+def compression_without_crushing(tmp_path_factory):
+    wd = tmp_path_factory.mktemp("compression_r15_nocrush")
+    return run_test("compression", {"epost": 2e-4, "crush_c": 0}, small=True, np_=1, keep=wd,
+                    range_=1.5, rate=0.1)
+
+
+def test_crushing_bends_the_compression_curve(compression, compression_without_crushing, tension):
+    # measured (1 rank, 0.1 /s): with crushing fc 31.7 MPa at 2.50e-3, secant
+    # 0.63 E0; without: 33.6 MPa at 1.60e-3, secant 0.95 E0 (docs/materials.md)
+    c, c0 = compression, compression_without_crushing
+    print(f"small r15 compression: fc {c['peak_Pa'] / 1e6:.2f} MPa at {c['strain_at_peak']:.3e}, "
+          f"secant {c['secant_ratio']:.3f}, post13 {c['post13']:.3f}; without crushing "
+          f"{c0['peak_Pa'] / 1e6:.2f} MPa at {c0['strain_at_peak']:.3e}, secant "
+          f"{c0['secant_ratio']:.3f}")
+    assert c["secant_ratio"] <= 0.7                 # issue 12: the curve bends before the peak
+    assert c0["secant_ratio"] >= 0.85               # ... because of the crushing
+    assert c["strain_at_peak"] >= 1.5e-3            # issue 12
+    assert c["strain_at_peak"] > 1.2 * c0["strain_at_peak"]
+    assert c["peak_Pa"] / tension["peak_Pa"] >= 10.0    # fc/ft
