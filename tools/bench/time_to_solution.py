@@ -70,7 +70,6 @@ class Case:
     rate: float
     variables: dict[str, float] = field(default_factory=dict)
     near_peak_rate: float | None = None     # rate at the peak (rslow), default rate
-    quarter_of: str | None = None           # this run is `quarter_of` at a quarter of its near-peak rate
 
     @property
     def final_rate(self) -> float:
@@ -92,12 +91,14 @@ CASES: tuple[Case, ...] = (
          near_peak_rate=0.025),
     Case("s2to05", "0.2 /s, 0.05 /s from the first break", 0.2, {"rslow": 0.05},
          near_peak_rate=0.05),
+    Case("s2to05dt8", "0.2 -> 0.05 /s at the first break, dtfrac 0.8", 0.2,
+         {"rslow": 0.05, "dtfrac": 0.8}, near_peak_rate=0.05),
     Case("s1to025dt8", "0.1 -> 0.025 /s at the first break, dtfrac 0.8", 0.1,
          {"rslow": 0.025, "dtfrac": 0.8}, near_peak_rate=0.025),
     Case("s1to00625", "0.1 -> 0.00625 /s at the first break (quarter rate of s1to025)", 0.1,
-         {"rslow": 0.00625}, near_peak_rate=0.00625, quarter_of="s1to025"),
+         {"rslow": 0.00625}, near_peak_rate=0.00625),
     Case("s1to00625dt8", "0.1 -> 0.00625 /s at the first break, dtfrac 0.8 (quarter of s1to025dt8)",
-         0.1, {"rslow": 0.00625, "dtfrac": 0.8}, near_peak_rate=0.00625, quarter_of="s1to025dt8"),
+         0.1, {"rslow": 0.00625, "dtfrac": 0.8}, near_peak_rate=0.00625),
 )
 BY_NAME = {c.name: c for c in CASES}
 
@@ -170,28 +171,38 @@ def choose(rows: list[dict[str, Any]], budget_s: float,
     """The run with the smallest score among those within the wall budget whose
     peak is within 3 % of the peak at a quarter of their near-peak rate (a
     quarter-rate run in the table, or the reference if that is the quarter)."""
-    by = {r["name"]: r for r in rows}
-    ref = by.get(ref_name)
     ok = []
     for r in rows:
-        if r["name"] == ref_name or r["wall_s"] > budget_s:
+        if r["name"] == ref_name or min(r["wall_s"], r["wall_quiet_s"]) > budget_s:
             continue
-        q = quarter_change(r, rows, ref)
+        q = quarter_change(r, rows)
         if q is not None and abs(q) <= 0.03:
             ok.append(r)
     return min(ok, key=score) if ok else None
 
 
-def quarter_change(row: dict[str, Any], rows: list[dict[str, Any]],
-                   ref: dict[str, Any] | None) -> float | None:
-    """(fc - fc at a quarter of the near-peak rate) / the latter, if that run is
-    in the table (a case with quarter_of = row, or the reference at rate/4)."""
-    for r in rows:
-        if BY_NAME.get(r["name"]) and BY_NAME[r["name"]].quarter_of == row["name"]:
-            return (row["fc_Pa"] - r["fc_Pa"]) / r["fc_Pa"]
-    if ref is not None and abs(row["final_rate"] / 4 - ref["rate"]) < 1e-12 and \
-            not row["variables"].get("mscale"):
-        return (row["fc_Pa"] - ref["fc_Pa"]) / ref["fc_Pa"]
+def quarter_change(row: dict[str, Any], rows: list[dict[str, Any]]) -> float | None:
+    """(fc - fc4) / fc4, fc4 the peak of the same run at a quarter of its
+    near-peak rate: the same variables with rslow / 4 (or rate / 4 at a
+    constant rate), else the stricter constant rate final_rate / 4 from the
+    start; None if neither is in the table."""
+    def key(r: dict[str, Any], div: float) -> tuple:
+        v = dict(r["variables"])
+        rate = r["rate"]
+        if "rslow" in v:
+            v["rslow"] = round(v["rslow"] / div, 12)
+        else:
+            rate = rate / div
+        return round(rate, 12), tuple(sorted(v.items()))
+
+    want = key(row, 4.0)
+    # density scaling x k at rate r is the run at r sqrt(k) (docs/speed_vs_error.md)
+    equivalent = row["final_rate"] * float(row["variables"].get("mscale", 1.0)) ** 0.5
+    plain = (round(equivalent / 4, 12), tuple(sorted(COMMON.items())))
+    for target in (want, plain):
+        for r in rows:
+            if r is not row and key(r, 1.0) == target:
+                return (row["fc_Pa"] - r["fc_Pa"]) / r["fc_Pa"]
     return None
 
 
@@ -207,8 +218,13 @@ def analyse(runs: list[dict[str, Any]], ref_name: str = REFERENCE) -> list[dict[
         row = dict(r)
         row.update(errors(r, ref, ref_curve, curve(r)))
         rows.append(row)
+    # the machine is shared: the best throughput of the study (steps per wall
+    # second of its least disturbed run) turns each run's steps into the wall
+    # time it would take at that throughput
+    best = max(r["steps"] / r["wall_s"] for r in rows)
     for row in rows:
-        row["quarter_change"] = quarter_change(row, rows, ref)
+        row["quarter_change"] = quarter_change(row, rows)
+        row["wall_quiet_s"] = round(row["steps"] / best, 1)
     return rows
 
 
@@ -218,12 +234,13 @@ def pct(x: float | None, digits: int = 2) -> str:
 
 def markdown(res: dict[str, Any]) -> str:
     rows = res["rows"]
-    head = ("| run | rate at the peak (1/s) | steps | wall (s) | CPU (s) | load | fc (MPa) | fc err "
+    head = ("| run | rate at the peak (1/s) | steps | wall (s) | wall at best throughput (s) | CPU (s) | load | fc (MPa) | fc err "
             "| eps_p (1e-3) | eps_p err | E err | post-peak RMS | post-peak max | fc vs quarter rate |")
-    lines = [head, "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    lines = [head, "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for r in rows:
         lines.append(
             f"| {r['label']} | {r['final_rate']:g} | {r['steps']} | {r['wall_s']:.1f} | "
+            f"{r['wall_quiet_s']:.1f} | "
             f"{r['cpu_s']:.1f} | {r['load_before']:.1f}-{r['load_after']:.1f} | "
             f"{r['fc_Pa'] / 1e6:.3f} | {pct(r['fc_err'])} | {1e3 * r['strain_at_peak']:.4f} | "
             f"{pct(r['strain_err'])} | {pct(r['E_err'])} | {r['post_rms']:.4f} | "
@@ -232,7 +249,8 @@ def markdown(res: dict[str, Any]) -> str:
     ch = res.get("chosen")
     if ch:
         text += (f"\nChosen (smallest of max(|fc err|, |eps_p err|, post-peak RMS) within "
-                 f"{res['budget_s']:g} s wall, peak within 3 % at a quarter of its near-peak rate): "
+                 f"{res['budget_s']:g} s wall, measured or at the best throughput, with its peak "
+                 f"within 3 % of the peak at a quarter of its near-peak rate): "
                  f"**{ch}**\n")
     return text
 
@@ -261,6 +279,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--from-json", default=None, help="only analyse/rewrite from a json of this script")
     p.add_argument("--json")
     p.add_argument("--markdown")
+    p.add_argument("--doc", default=None,
+                   help=f"also replace the text between the markers {DOC_BEGIN!r} and {DOC_END!r} "
+                        "of this file (docs/speed_vs_error.md)")
     args = p.parse_args(argv)
     if args.list:
         for c in CASES:
@@ -324,7 +345,29 @@ def main(argv: list[str] | None = None) -> int:
         Path(args.json).write_text(json.dumps(res, indent=1) + "\n")
     if args.markdown:
         Path(args.markdown).write_text(text)
+    if args.doc:
+        write_doc(Path(args.doc), res, text)
     return 0
+
+
+DOC_BEGIN = "<!-- generated by tools/bench/time_to_solution.py: do not edit between the markers -->"
+DOC_END = "<!-- end generated: time_to_solution -->"
+
+
+def write_doc(path: Path, res: dict[str, Any], table: str) -> None:
+    """Replace the generated block of a markdown file with the table and the
+    conditions of the study."""
+    doc = path.read_text()
+    if DOC_BEGIN not in doc or DOC_END not in doc:
+        raise SystemExit(f"{path}: no markers {DOC_BEGIN!r} ... {DOC_END!r}")
+    head = (f"Default specimen{' (small)' if res.get('small') else ''}, range {res.get('range')}, "
+            f"{res.get('material')}; {res.get('ranks')} MPI ranks per run, {res.get('jobs')} run(s) "
+            f"at a time, best of {res.get('repeat')}; machine: {res.get('cores')} cores shared with "
+            f"other sessions, load average {res.get('load_start')} at the start, "
+            f"{res.get('load_end')} at the end (per run in the table); {res.get('date')}, "
+            f"commit {res.get('commit')}.\n\n")
+    a, b = doc.index(DOC_BEGIN) + len(DOC_BEGIN), doc.index(DOC_END)
+    path.write_text(doc[:a] + "\n" + head + table + doc[b:])
 
 
 if __name__ == "__main__":
