@@ -173,7 +173,7 @@ def choose(rows: list[dict[str, Any]], budget_s: float,
     quarter-rate run in the table, or the reference if that is the quarter)."""
     ok = []
     for r in rows:
-        if r["name"] == ref_name or min(r["wall_s"], r["wall_quiet_s"]) > budget_s:
+        if r["name"] == ref_name or r["wall_s"] > budget_s:     # measured, on the shared machine
             continue
         q = quarter_change(r, rows)
         if q is not None and abs(q) <= 0.03:
@@ -249,7 +249,7 @@ def markdown(res: dict[str, Any]) -> str:
     ch = res.get("chosen")
     if ch:
         text += (f"\nChosen (smallest of max(|fc err|, |eps_p err|, post-peak RMS) within "
-                 f"{res['budget_s']:g} s wall, measured or at the best throughput, with its peak "
+                 f"{res['budget_s']:g} s wall as measured (shared machine), with its peak "
                  f"within 3 % of the peak at a quarter of its near-peak rate): "
                  f"**{ch}**\n")
     return text
