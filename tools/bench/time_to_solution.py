@@ -173,7 +173,9 @@ def choose(rows: list[dict[str, Any]], budget_s: float,
     quarter-rate run in the table, or the reference if that is the quarter)."""
     ok = []
     for r in rows:
-        if r["name"] == ref_name or r["wall_s"] > budget_s:     # measured, on the shared machine
+        # the cost at one throughput for all runs (the machine is shared: the
+        # measured walls depend on what else runs)
+        if r["name"] == ref_name or r["wall_quiet_s"] > budget_s:
             continue
         q = quarter_change(r, rows)
         if q is not None and abs(q) <= 0.03:
@@ -206,7 +208,8 @@ def quarter_change(row: dict[str, Any], rows: list[dict[str, Any]]) -> float | N
     return None
 
 
-def analyse(runs: list[dict[str, Any]], ref_name: str = REFERENCE) -> list[dict[str, Any]]:
+def analyse(runs: list[dict[str, Any]], ref_name: str = REFERENCE,
+            throughput: float | None = None) -> list[dict[str, Any]]:
     """The runs with their errors against the run named ref_name."""
     by = {r["name"]: r for r in runs}
     if ref_name not in by:
@@ -221,7 +224,7 @@ def analyse(runs: list[dict[str, Any]], ref_name: str = REFERENCE) -> list[dict[
     # the machine is shared: the best throughput of the study (steps per wall
     # second of its least disturbed run) turns each run's steps into the wall
     # time it would take at that throughput
-    best = max(r["steps"] / r["wall_s"] for r in rows)
+    best = throughput or max(r["steps"] / r["wall_s"] for r in rows)
     for row in rows:
         row["quarter_change"] = quarter_change(row, rows)
         row["wall_quiet_s"] = round(row["steps"] / best, 1)
@@ -249,7 +252,8 @@ def markdown(res: dict[str, Any]) -> str:
     ch = res.get("chosen")
     if ch:
         text += (f"\nChosen (smallest of max(|fc err|, |eps_p err|, post-peak RMS) within "
-                 f"{res['budget_s']:g} s wall as measured (shared machine), with its peak "
+                 f"{res['budget_s']:g} s wall at the study's best throughput "
+                 f"({res.get('throughput', float('nan')):.0f} steps/s), with its peak "
                  f"within 3 % of the peak at a quarter of its near-peak rate): "
                  f"**{ch}**\n")
     return text
@@ -273,7 +277,11 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--repeat", type=int, default=1, help="runs per case; the best wall time counts")
     p.add_argument("--jobs", type=int, default=1,
                    help="cases run at once (>1 inflates wall times: CPU times stay the run's own)")
-    p.add_argument("--budget", type=float, default=120.0, help="wall-time budget (s) of the choice")
+    p.add_argument("--budget", type=float, default=120.0,
+                   help="wall-time budget (s) of the choice, at the throughput below")
+    p.add_argument("--throughput", type=float, default=None,
+                   help="steps per second that turn each run's steps into its wall time for the "
+                        "choice (default: the best of the study: its least disturbed run)")
     p.add_argument("--workdir", default=None, help="run directories (default: a new temporary one)")
     p.add_argument("--lmp", default=None, help="lmp-mortar (default $MORTAR_LMP or build/lmp-mortar)")
     p.add_argument("--from-json", default=None, help="only analyse/rewrite from a json of this script")
@@ -336,7 +344,8 @@ def main(argv: list[str] | None = None) -> int:
             best["wall_all_s"] = [r["wall_s"] for r in mine]
             runs.append(best)
         meta["load_end"] = loadavg()
-        rows = analyse(runs)
+        rows = analyse(runs, throughput=args.throughput)
+        meta["throughput"] = round(args.throughput or max(r["steps"] / r["wall_s"] for r in rows), 1)
     chosen = choose(rows, meta["budget_s"])
     res = dict(meta, rows=rows, chosen=chosen["name"] if chosen else None)
     text = markdown(res)
