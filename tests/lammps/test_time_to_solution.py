@@ -94,6 +94,8 @@ BAD = [
     ("mscale", "-4", "mscale = -4"),
     ("cundall", "1", "cundall = 1"),
     ("cundall", "-0.2", "cundall = -0.2"),
+    ("rpost", "-0.1", "rpost = -0.1"),
+    ("rpost", "0.1", "rpost = 0.1"),      # without rslow
 ]
 
 

@@ -12,8 +12,9 @@ each speed-up alone and combined:
   * density scaling (deck variable mscale k: masses x k at the same
     stiffnesses and damping ratios, dt x sqrt(k));
   * Cundall's local damping (deck variable cundall: fix damping/cundall);
-  * a rate that slows down near the peak (deck variables rslow, swbreak:
-    the fast rate up to the first broken bond, then rslow);
+  * a rate that slows down near the peak (deck variables rslow, swbreak,
+    rpost: the fast rate up to the first broken bond, then rslow, and with
+    rpost the fast rate again once the stress has fallen below half its peak);
   * a larger time-step fraction (dtfrac 0.8 instead of 0.5);
 
 and compared with a slow reference (constant 0.0125 /s; its convergence is
@@ -93,6 +94,10 @@ CASES: tuple[Case, ...] = (
          near_peak_rate=0.05),
     Case("s2to05dt8", "0.2 -> 0.05 /s at the first break, dtfrac 0.8", 0.2,
          {"rslow": 0.05, "dtfrac": 0.8}, near_peak_rate=0.05),
+    Case("s2to05p2", "0.2 /s, 0.05 /s from the first break, 0.2 /s after the failure", 0.2,
+         {"rslow": 0.05, "rpost": 0.2}, near_peak_rate=0.05),
+    Case("s2to05p2dt8", "0.2 -> 0.05 -> 0.2 /s (first break, failure), dtfrac 0.8", 0.2,
+         {"rslow": 0.05, "rpost": 0.2, "dtfrac": 0.8}, near_peak_rate=0.05),
     Case("s1to025dt8", "0.1 -> 0.025 /s at the first break, dtfrac 0.8", 0.1,
          {"rslow": 0.025, "dtfrac": 0.8}, near_peak_rate=0.025),
     Case("s1to00625", "0.1 -> 0.00625 /s at the first break (quarter rate of s1to025)", 0.1,
