@@ -222,7 +222,8 @@ def analyse(runs: list[dict[str, Any]], ref_name: str = REFERENCE,
     ref = by[ref_name]
     ref_curve = curve(ref)
     rows = []
-    for r in runs:
+    order = {c.name: k for k, c in enumerate(CASES)}    # the table in the order of CASES
+    for r in sorted(runs, key=lambda r: order.get(r["name"], len(order))):
         row = dict(r)
         row.update(errors(r, ref, ref_curve, curve(r)))
         rows.append(row)
