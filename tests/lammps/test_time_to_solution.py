@@ -6,11 +6,12 @@ with the calibrated concrete, one rank per run.
   0.1 /s with dt x 2, the same steps and, up to the peak, the same curve (to
   round-off: the equations of motion are invariant under t -> 2 t with
   m -> 4 m, damping ratios and weights kept);
-* the rate that slows down at the first broken bond: fc, the strain at the
-  peak and the post-peak curve within the bounds documented for the default
-  specimen, against the constant slow rate (here 0.4 -> 0.1 /s against 0.1 /s:
-  4 x the rates of the documented option, so that the test fits the quick
-  budget; the inertial error grows with the rate);
+* the chosen option (a rate that slows down at the first broken bond, and
+  dtfrac 0.8): fc, the strain at the peak, the drop and the post-peak curve
+  within the documented bounds against the constant near-peak rate at dtfrac
+  0.5 (here 0.8 -> 0.2 /s against 0.2 /s: 4 x the rates of the documented
+  option 0.2 -> 0.05 /s, so that the test fits its budget; the inertial error
+  grows with the rate);
 * emult stops the loading at the first check (every nbonds = 200 steps) past
   emult x the strain at the peak;
 * bad values of the new deck variables stop the deck with an ERROR naming
@@ -29,10 +30,13 @@ sys.path.insert(0, str(mt.ROOT / "tools" / "bench"))
 import time_to_solution as tts  # noqa: E402
 
 DECK = mt.ROOT / "inputs" / "compression" / "in.compression"
-# the documented bounds of the chosen option (docs/speed_vs_error.md)
+# the documented bounds of the chosen option (docs/speed_vs_error.md): tight
+# on the peak; loose on the post-peak curve, whose drop moves with any
+# perturbation of one realisation's failure (a change of dt alone moves it)
 BOUND_FC = 0.01
 BOUND_STRAIN = 0.02
-BOUND_POST_RMS = 0.05
+BOUND_DROP = 0.25       # shift of the strain at half the peak on the way down / eps_p
+BOUND_POST_RMS = 0.5    # RMS of (stress - reference) / fc over [eps_p, 1.5 eps_p]
 
 
 def _runs(cases, tmp_path):
@@ -58,18 +62,21 @@ def test_density_scaling_is_a_time_scaling(tmp_path):
 
 
 def test_rate_switch_at_first_break_within_documented_bound(tmp_path):
-    ref, sw = _runs([tts.Case("ref", "ref", 0.1),
-                     tts.Case("sw", "sw", 0.4, {"rslow": 0.1}, near_peak_rate=0.1)], tmp_path)
+    ref, sw = _runs([tts.Case("ref", "ref", 0.2),
+                     tts.Case("sw", "sw", 0.8, {"rslow": 0.2, "dtfrac": 0.8}, near_peak_rate=0.2)],
+                    tmp_path)
     err = tts.errors(sw, ref, tts.curve(ref), tts.curve(sw))
     assert abs(err["fc_err"]) < BOUND_FC, err
     assert abs(err["strain_err"]) < BOUND_STRAIN, err
+    assert abs(err["drop_err"]) < BOUND_DROP, err
     assert err["post_rms"] < BOUND_POST_RMS, err
+    assert sw["steps"] < 0.5 * ref["steps"]       # and it is a speed-up
     # the switch came with the first broken bonds, before the peak
     assert 0.5 * sw["strain_at_peak"] < sw["switch_strain"] < sw["strain_at_peak"]
     assert 1 <= int(re.search(r"broken bonds (\d+)", _log(sw).split("rate switch")[1]).group(1))
     # the peak is that of calibrated concrete, loaded through failure
     assert 20e6 < ref["fc_Pa"] < 40e6
-    for run, rate in ((ref, 0.1), (sw, 0.1)):
+    for run, rate in ((ref, 0.2), (sw, 0.2)):
         m = re.search(r"reached 1.5 x the strain at the peak at step \d+, strain (\S+): peak stress "
                       r"\S+ MPa at strain (\S+), stress (\S+) MPa", _log(run))
         assert m, run["dir"]

@@ -149,10 +149,20 @@ def curve(run: dict[str, Any]) -> np.ndarray:
     return np.loadtxt(Path(run["dir"]) / "stress_strain.txt", ndmin=2)[:, :2]
 
 
+def drop_strain(c: np.ndarray) -> float:
+    """The first strain after the peak at which the stress is below half the
+    peak (the deck's failure criterion); nan if it never is."""
+    i = int(np.argmax(c[:, 1]))
+    below = np.nonzero(c[i:, 1] < 0.5 * c[i, 1])[0]
+    return float(c[i + below[0], 0]) if below.size else float("nan")
+
+
 def errors(run: dict[str, Any], ref: dict[str, Any], ref_curve: np.ndarray,
            run_curve: np.ndarray) -> dict[str, float]:
-    """Relative errors of fc, the strain at the peak and E, and the post-peak
-    curve error against the reference (see the module docstring)."""
+    """Relative errors of fc, the strain at the peak and E, the shift of the
+    drop (the strain at which the stress falls below half the peak, relative
+    to the reference's peak strain) and the post-peak curve error against
+    the reference (see the module docstring)."""
     fc, ep = ref["fc_Pa"], ref["strain_at_peak"]
     e_ref, s_ref = ref_curve[:, 0], ref_curve[:, 1] * 1e6
     win = (e_ref >= ep) & (e_ref <= 1.5 * ep)
@@ -160,6 +170,7 @@ def errors(run: dict[str, Any], ref: dict[str, Any], ref_curve: np.ndarray,
     s_run = np.interp(e_ref[win], run_curve[order, 0], run_curve[order, 1] * 1e6)
     d = np.abs(s_run - s_ref[win]) / fc
     return dict(fc_err=(run["fc_Pa"] - fc) / fc, strain_err=(run["strain_at_peak"] - ep) / ep,
+                drop_err=(drop_strain(run_curve) - drop_strain(ref_curve)) / ep,
                 E_err=(run["E_Pa"] - ref["E_Pa"]) / ref["E_Pa"],
                 post_rms=float(np.sqrt(np.mean(d ** 2))) if d.size else float("nan"),
                 post_max=float(d.max()) if d.size else float("nan"))
@@ -244,15 +255,15 @@ def pct(x: float | None, digits: int = 2) -> str:
 def markdown(res: dict[str, Any]) -> str:
     rows = res["rows"]
     head = ("| run | rate at the peak (1/s) | steps | wall (s) | wall at best throughput (s) | CPU (s) | load | fc (MPa) | fc err "
-            "| eps_p (1e-3) | eps_p err | E err | post-peak RMS | post-peak max | fc vs quarter rate |")
-    lines = [head, "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+            "| eps_p (1e-3) | eps_p err | E err | drop shift / eps_p | post-peak RMS | post-peak max | fc vs quarter rate |")
+    lines = [head, "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for r in rows:
         lines.append(
             f"| {r['label']} | {r['final_rate']:g} | {r['steps']} | {r['wall_s']:.1f} | "
             f"{r['wall_quiet_s']:.1f} | "
             f"{r['cpu_s']:.1f} | {r['load_before']:.1f}-{r['load_after']:.1f} | "
             f"{r['fc_Pa'] / 1e6:.3f} | {pct(r['fc_err'])} | {1e3 * r['strain_at_peak']:.4f} | "
-            f"{pct(r['strain_err'])} | {pct(r['E_err'])} | {r['post_rms']:.4f} | "
+            f"{pct(r['strain_err'])} | {pct(r['E_err'])} | {r['drop_err']:+.3f} | {r['post_rms']:.4f} | "
             f"{r['post_max']:.4f} | {pct(r['quarter_change'])} |")
     text = "\n".join(lines) + "\n"
     ch = res.get("chosen")
