@@ -2,8 +2,8 @@
 (docs/speed_vs_error.md "Time to solution"), on the small range-1.5 specimen
 with the calibrated concrete, one rank per run.
 
-* density scaling is a time scaling: masses x 4 at 0.05 /s is the run at
-  0.1 /s with dt x 2, the same steps and, up to the peak, the same curve (to
+* density scaling is a time scaling: masses x 4 at 0.1 /s is the run at
+  0.2 /s with dt x 2, the same steps and, up to the peak, the same curve (to
   round-off: the equations of motion are invariant under t -> 2 t with
   m -> 4 m, damping ratios and weights kept);
 * the chosen option (a rate that slows down at the first broken bond, and
@@ -49,10 +49,10 @@ def _log(run):
 
 
 def test_density_scaling_is_a_time_scaling(tmp_path):
-    base, scaled = _runs([tts.Case("m1", "m1", 0.1), tts.Case("m4", "m4", 0.05, {"mscale": 4})],
+    base, scaled = _runs([tts.Case("m1", "m1", 0.2), tts.Case("m4", "m4", 0.1, {"mscale": 4})],
                          tmp_path)
     assert scaled["steps"] == base["steps"]
-    dts = [float(re.search(r"; dt = (\S+) s", _log(r)).group(1)) for r in (base, scaled)]
+    dts = [float(re.search(r"; dt = ([-+.\deE]+) s", _log(r)).group(1)) for r in (base, scaled)]
     assert dts[1] / dts[0] == pytest.approx(2.0, rel=1e-9)
     a, b = tts.curve(base), tts.curve(scaled)
     ipk = int(np.argmax(a[:, 1]))
@@ -73,7 +73,8 @@ def test_rate_switch_at_first_break_within_documented_bound(tmp_path):
     assert sw["steps"] < 0.5 * ref["steps"]       # and it is a speed-up
     # the switch came with the first broken bonds, before the peak
     assert 0.5 * sw["strain_at_peak"] < sw["switch_strain"] < sw["strain_at_peak"]
-    assert 1 <= int(re.search(r"broken bonds (\d+)", _log(sw).split("rate switch")[1]).group(1))
+    assert 1 <= int(re.search(r"rate switch to \S+ /s at step \d+, strain \S+, stress \S+ MPa, "
+                              r"broken bonds (\d+)", _log(sw)).group(1))
     # the peak is that of calibrated concrete, loaded through failure
     assert 20e6 < ref["fc_Pa"] < 40e6
     for run, rate in ((ref, 0.2), (sw, 0.2)):
@@ -82,7 +83,7 @@ def test_rate_switch_at_first_break_within_documented_bound(tmp_path):
         assert m, run["dir"]
         end, epk = float(m.group(1)), float(m.group(2))
         assert epk == pytest.approx(run["strain_at_peak"], rel=1e-4)
-        dt = float(re.search(r"; dt = (\S+) s", _log(run)).group(1))
+        dt = float(re.search(r"; dt = ([-+.\deE]+) s", _log(run)).group(1))
         # stopped at the first halt check (every 200 steps) past 1.5 eps_p
         assert 0 <= end - 1.5 * epk <= 1.01 * rate * dt * 200 + 1e-4 * epk
         assert float(m.group(3)) < 0.5 * run["fc_Pa"] / 1e6   # failed: the stress has dropped
