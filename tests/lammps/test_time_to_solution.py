@@ -104,6 +104,7 @@ BAD = [
     ("cundall", "-0.2", "cundall = -0.2"),
     ("rpost", "-0.1", "rpost = -0.1"),
     ("rpost", "0.1", "rpost = 0.1"),      # without rslow
+    ("tts", "2", "tts = 2"),
 ]
 
 
@@ -116,3 +117,18 @@ def test_bad_value_stops_the_deck(tmp_path, name, value, text):
     assert msg is not None and run.returncode != 0, run.stdout[-2000:]
     assert msg.startswith(f"ERROR: in.compression: {text}") and "must" in msg, msg
     assert "Loop time" not in run.log      # stopped before any run
+
+
+def test_tts_preset_sets_the_documented_option(tmp_path):
+    """-var tts 1: dt = 0.8 dt_crit and the platens at 0.2 /s after the start-up
+    ramp (checked on a short run: emax 4e-5, the ramp ends at 2.5e-5)."""
+    run = mt.run_lammps(None, tmp_path, input_path=DECK, timeout=120,
+                        variables=dict(packing="random", range=1.5, small=1, tts=1, emax=4e-5,
+                                       sdir=mt.ROOT / "inputs" / "compression"))
+    dt = float(re.search(r"; dt = ([-+.\deE]+) s", run.log).group(1))
+    dtc = float(re.search(r"critical dt \(stiffest bond, rotations included\) = ([-+.\deE]+)",
+                          run.log).group(1))
+    assert dt / dtc == pytest.approx(0.8, rel=1e-5)      # dt_crit printed to 6 digits
+    e = np.unique(np.loadtxt(tmp_path / "stress_strain.txt", ndmin=2)[:, 0])  # (the last run 0 repeats a row)
+    rate = (e[-1] - e[-2]) / (50 * dt)                    # one row every 50 steps
+    assert rate == pytest.approx(0.2, rel=1e-6)

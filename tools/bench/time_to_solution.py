@@ -177,9 +177,10 @@ def errors(run: dict[str, Any], ref: dict[str, Any], ref_curve: np.ndarray,
 
 
 def score(row: dict[str, Any]) -> float:
-    """The error used to choose: the largest of |fc err|, |peak-strain err| and
-    the post-peak RMS."""
-    return max(abs(row["fc_err"]), abs(row["strain_err"]), row["post_rms"])
+    """The error used to choose: |fc err| + |peak-strain err| + |drop shift| +
+    post-peak RMS (the sum: the largest alone would be the post-peak RMS,
+    which scatters with the failure of one realisation)."""
+    return abs(row["fc_err"]) + abs(row["strain_err"]) + abs(row["drop_err"]) + row["post_rms"]
 
 
 def choose(rows: list[dict[str, Any]], budget_s: float,
@@ -237,6 +238,7 @@ def analyse(runs: list[dict[str, Any]], ref_name: str = REFERENCE,
     for r in sorted(runs, key=lambda r: order.get(r["name"], len(order))):
         row = dict(r)
         row.update(errors(r, ref, ref_curve, curve(r)))
+        row["score"] = score(row)
         rows.append(row)
     # the machine is shared: the best throughput of the study (steps per wall
     # second of its least disturbed run) turns each run's steps into the wall
@@ -255,8 +257,8 @@ def pct(x: float | None, digits: int = 2) -> str:
 def markdown(res: dict[str, Any]) -> str:
     rows = res["rows"]
     head = ("| run | rate at the peak (1/s) | steps | wall (s) | wall at best throughput (s) | CPU (s) | load | fc (MPa) | fc err "
-            "| eps_p (1e-3) | eps_p err | E err | drop shift / eps_p | post-peak RMS | post-peak max | fc vs quarter rate |")
-    lines = [head, "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+            "| eps_p (1e-3) | eps_p err | E err | drop shift / eps_p | post-peak RMS | post-peak max | fc vs quarter rate | score |")
+    lines = [head, "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for r in rows:
         lines.append(
             f"| {r['label']} | {r['final_rate']:g} | {r['steps']} | {r['wall_s']:.1f} | "
@@ -264,11 +266,11 @@ def markdown(res: dict[str, Any]) -> str:
             f"{r['cpu_s']:.1f} | {r['load_before']:.1f}-{r['load_after']:.1f} | "
             f"{r['fc_Pa'] / 1e6:.3f} | {pct(r['fc_err'])} | {1e3 * r['strain_at_peak']:.4f} | "
             f"{pct(r['strain_err'])} | {pct(r['E_err'])} | {r['drop_err']:+.3f} | {r['post_rms']:.4f} | "
-            f"{r['post_max']:.4f} | {pct(r['quarter_change'])} |")
+            f"{r['post_max']:.4f} | {pct(r['quarter_change'])} | {r['score']:.3f} |")
     text = "\n".join(lines) + "\n"
     ch = res.get("chosen")
     if ch:
-        text += (f"\nChosen (smallest of max(|fc err|, |eps_p err|, post-peak RMS) within "
+        text += (f"\nChosen (smallest |fc err| + |eps_p err| + |drop shift| + post-peak RMS within "
                  f"{res['budget_s']:g} s wall at the study's best throughput "
                  f"({res.get('throughput', float('nan')):.0f} steps/s), with its peak "
                  f"within 3 % of the peak at a quarter of its near-peak rate): "
