@@ -359,6 +359,9 @@ def main(argv: list[str] | None = None) -> int:
         runs = []
         for n in names:   # best of the repeats (the runs are deterministic: same curve)
             mine = [r for r in done if r["name"] == n]
+            # and repeats kept in the work directory from an earlier --repeat
+            mine += [json.loads(f.read_text()) for f in sorted(base.glob(f"{n}.*/run.json"))
+                     if int(f.parent.suffix[1:]) >= args.repeat]
             best = min(mine, key=lambda r: r["wall_s"])
             best["wall_all_s"] = [r["wall_s"] for r in mine]
             runs.append(best)
