@@ -71,6 +71,7 @@ class Case:
     rate: float
     variables: dict[str, float] = field(default_factory=dict)
     near_peak_rate: float | None = None     # rate at the peak (rslow), default rate
+    default: bool = True                    # in the default --cases (the others: by name)
 
     @property
     def final_rate(self) -> float:
@@ -83,7 +84,7 @@ CASES: tuple[Case, ...] = (
     Case("r025", "rate 0.025 /s (reference convergence)", 0.025),
     Case("r05", "rate 0.05 /s", 0.05),
     Case("r1", "rate 0.1 /s (deck default)", 0.1),
-    Case("m16r0125", "density x16 at 0.0125 /s (= 0.05 /s)", 0.0125, {"mscale": 16}),
+    Case("m16r0125", "density x16 at 0.0125 /s (= 0.05 /s)", 0.0125, {"mscale": 16}, default=False),
     Case("m16r025", "density x16 at 0.025 /s (= 0.1 /s)", 0.025, {"mscale": 16}),
     Case("c7r1", "damping/cundall 0.7, 0.1 /s", 0.1, {"cundall": 0.7}),
     Case("c7r4", "damping/cundall 0.7, 0.4 /s", 0.4, {"cundall": 0.7}),
@@ -99,11 +100,11 @@ CASES: tuple[Case, ...] = (
     Case("s2to05p2dt8", "0.2 -> 0.05 -> 0.2 /s (first break, failure), dtfrac 0.8", 0.2,
          {"rslow": 0.05, "rpost": 0.2, "dtfrac": 0.8}, near_peak_rate=0.05),
     Case("s1to025dt8", "0.1 -> 0.025 /s at the first break, dtfrac 0.8", 0.1,
-         {"rslow": 0.025, "dtfrac": 0.8}, near_peak_rate=0.025),
+         {"rslow": 0.025, "dtfrac": 0.8}, near_peak_rate=0.025, default=False),
     Case("s1to00625", "0.1 -> 0.00625 /s at the first break (quarter rate of s1to025)", 0.1,
-         {"rslow": 0.00625}, near_peak_rate=0.00625),
+         {"rslow": 0.00625}, near_peak_rate=0.00625, default=False),
     Case("s1to00625dt8", "0.1 -> 0.00625 /s at the first break, dtfrac 0.8 (quarter of s1to025dt8)",
-         0.1, {"rslow": 0.00625, "dtfrac": 0.8}, near_peak_rate=0.00625),
+         0.1, {"rslow": 0.00625, "dtfrac": 0.8}, near_peak_rate=0.00625, default=False),
 )
 BY_NAME = {c.name: c for c in CASES}
 
@@ -290,8 +291,9 @@ def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--np", type=int, default=2, help="MPI ranks per run")
     p.add_argument("--small", action="store_true", help="the small specimen (-var small 1)")
-    p.add_argument("--cases", default=",".join(c.name for c in CASES),
-                   help="comma-separated case names (the reference is always run)")
+    p.add_argument("--cases", default=",".join(c.name for c in CASES if c.default),
+                   help="comma-separated case names (the reference is always run); default: "
+                        "all but the slow extras of --list")
     p.add_argument("--list", action="store_true", help="list the cases and exit")
     p.add_argument("--repeat", type=int, default=1, help="runs per case; the best wall time counts")
     p.add_argument("--jobs", type=int, default=1,
@@ -312,7 +314,8 @@ def main(argv: list[str] | None = None) -> int:
     args = p.parse_args(argv)
     if args.list:
         for c in CASES:
-            print(f"{c.name:14s} {c.label}  (rate {c.rate:g}, {c.variables})")
+            print(f"{c.name:14s} {c.label}  (rate {c.rate:g}, {c.variables})"
+                  + ("" if c.default else "  [extra]"))
         return 0
     if args.np < 1 or args.repeat < 1 or args.jobs < 1:
         p.error("--np, --repeat and --jobs must be >= 1")
