@@ -339,7 +339,8 @@ def main(argv: list[str] | None = None) -> int:
                     small=args.small, cores=os.cpu_count(), jobs=args.jobs, repeat=args.repeat,
                     range=RANGE, budget_s=args.budget, material="inputs/materials/calibrated.r15.in",
                     load_start=loadavg())
-        jobs = [(BY_NAME[n], k) for n in names for k in range(args.repeat)]
+        # the reference once: its wall time is not compared
+        jobs = [(BY_NAME[n], k) for n in names for k in range(1 if n == REFERENCE else args.repeat)]
 
         def one(job: tuple[Case, int]) -> dict[str, Any]:
             c, k = job
@@ -364,7 +365,7 @@ def main(argv: list[str] | None = None) -> int:
             mine = [r for r in done if r["name"] == n]
             # and repeats kept in the work directory from an earlier --repeat
             mine += [json.loads(f.read_text()) for f in sorted(base.glob(f"{n}.*/run.json"))
-                     if int(f.parent.suffix[1:]) >= args.repeat]
+                     if int(f.parent.suffix[1:]) >= len(mine)]
             best = min(mine, key=lambda r: r["wall_s"])
             best["wall_all_s"] = [r["wall_s"] for r in mine]
             runs.append(best)
