@@ -226,6 +226,11 @@ def quarter_change(row: dict[str, Any], rows: list[dict[str, Any]]) -> float | N
     return None
 
 
+def typical_throughput(rows: list[dict[str, Any]]) -> float:
+    """Median steps per wall second of the runs."""
+    return float(np.median([r["steps"] / r["wall_s"] for r in rows]))
+
+
 def analyse(runs: list[dict[str, Any]], ref_name: str = REFERENCE,
             throughput: float | None = None) -> list[dict[str, Any]]:
     """The runs with their errors against the run named ref_name."""
@@ -241,10 +246,10 @@ def analyse(runs: list[dict[str, Any]], ref_name: str = REFERENCE,
         row.update(errors(r, ref, ref_curve, curve(r)))
         row["score"] = score(row)
         rows.append(row)
-    # the machine is shared: the best throughput of the study (steps per wall
-    # second of its least disturbed run) turns each run's steps into the wall
-    # time it would take at that throughput
-    best = throughput or max(r["steps"] / r["wall_s"] for r in rows)
+    # the machine is shared: the median throughput of the study (steps per
+    # wall second, each run at its best repeat), its typical state, turns
+    # each run's steps into the wall time it would take at that throughput
+    best = throughput or typical_throughput(rows)
     for row in rows:
         row["quarter_change"] = quarter_change(row, rows)
         row["wall_quiet_s"] = round(row["steps"] / best, 1)
@@ -257,7 +262,7 @@ def pct(x: float | None, digits: int = 2) -> str:
 
 def markdown(res: dict[str, Any]) -> str:
     rows = res["rows"]
-    head = ("| run | rate at the peak (1/s) | steps | wall (s) | wall at best throughput (s) | CPU (s) | load | fc (MPa) | fc err "
+    head = ("| run | rate at the peak (1/s) | steps | wall (s) | wall at median throughput (s) | CPU (s) | load | fc (MPa) | fc err "
             "| eps_p (1e-3) | eps_p err | E err | drop shift / eps_p | post-peak RMS | post-peak max | fc vs quarter rate | score |")
     lines = [head, "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for r in rows:
@@ -272,8 +277,9 @@ def markdown(res: dict[str, Any]) -> str:
     ch = res.get("chosen")
     if ch:
         text += (f"\nChosen (smallest |fc err| + |eps_p err| + |drop shift| + post-peak RMS within "
-                 f"{res['budget_s']:g} s wall at the study's best throughput "
-                 f"({res.get('throughput', float('nan')):.0f} steps/s), with its peak "
+                 f"{res['budget_s']:g} s wall at the study's median throughput "
+                 f"({res.get('throughput', float('nan')):.0f} steps/s; best "
+                 f"{res.get('throughput_best', float('nan')):.0f}), with its peak "
                  f"within 3 % of the peak at a quarter of its near-peak rate): "
                  f"**{ch}**\n")
     return text
@@ -302,7 +308,7 @@ def main(argv: list[str] | None = None) -> int:
                    help="wall-time budget (s) of the choice, at the throughput below")
     p.add_argument("--throughput", type=float, default=None,
                    help="steps per second that turn each run's steps into its wall time for the "
-                        "choice (default: the best of the study: its least disturbed run)")
+                        "choice (default: the median of the study's runs)")
     p.add_argument("--workdir", default=None, help="run directories (default: a new temporary one)")
     p.add_argument("--lmp", default=None, help="lmp-mortar (default $MORTAR_LMP or build/lmp-mortar)")
     p.add_argument("--from-json", default=None, help="only analyse/rewrite from a json of this script")
@@ -371,7 +377,8 @@ def main(argv: list[str] | None = None) -> int:
             runs.append(best)
         meta["load_end"] = loadavg()
         rows = analyse(runs, throughput=args.throughput)
-        meta["throughput"] = round(args.throughput or max(r["steps"] / r["wall_s"] for r in rows), 1)
+        meta["throughput"] = round(args.throughput or typical_throughput(rows), 1)
+        meta["throughput_best"] = round(max(r["steps"] / r["wall_s"] for r in rows), 1)
     chosen = choose(rows, meta["budget_s"])
     res = dict(meta, rows=rows, chosen=chosen["name"] if chosen else None)
     text = markdown(res)
