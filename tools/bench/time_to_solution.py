@@ -402,12 +402,18 @@ def write_doc(path: Path, res: dict[str, Any], table: str) -> None:
     doc = path.read_text()
     if DOC_BEGIN not in doc or DOC_END not in doc:
         raise SystemExit(f"{path}: no markers {DOC_BEGIN!r} ... {DOC_END!r}")
+    rows = res["rows"]
+    loads = [x for r in rows for x in (r["load_before"], r["load_after"])]
+    reps = ", ".join(f"{r['name']} {len(r['wall_all_s'])} x" for r in rows
+                     if len(r.get("wall_all_s", [])) > 1)
     head = (f"Default specimen{' (small)' if res.get('small') else ''}, range {res.get('range')}, "
-            f"{res.get('material')}; {res.get('ranks')} MPI ranks per run, {res.get('jobs')} run(s) "
-            f"at a time, best of {res.get('repeat')}; machine: {res.get('cores')} cores shared with "
-            f"other sessions, load average {res.get('load_start')} at the start, "
-            f"{res.get('load_end')} at the end (per run in the table); {res.get('date')}, "
-            f"commit {res.get('commit')}.\n\n")
+            f"{res.get('material')}; {res.get('ranks')} MPI ranks per run, one run at a time; "
+            f"machine: {res.get('cores')} cores shared with other sessions, 1-minute load average "
+            f"{min(loads):.1f} to {max(loads):.1f} during the runs (per run in the table); wall "
+            f"times best of the repeats ({reps or 'none'}; every wall time in the json, "
+            f"`wall_all_s`), the others run once; throughput median {res.get('throughput'):.0f}, "
+            f"best {res.get('throughput_best', float('nan')):.0f} steps/s; table written "
+            f"{res.get('date')}, commit {res.get('commit')}.\n\n")
     a, b = doc.index(DOC_BEGIN) + len(DOC_BEGIN), doc.index(DOC_END)
     path.write_text(doc[:a] + "\n" + head + table + doc[b:])
 
