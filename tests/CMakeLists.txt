@@ -29,7 +29,7 @@ set(MORTAR_SLOW_TESTS
     lammps.test_experiments_rc_wall lammps.test_experiments_scenes
     lammps.test_experiments_wall lammps.test_calibrate_r15   # the r15 tension test (~30 s)
     lammps.test_rate_quasi_static        # 4 runs of the small r15 specimen (~40 s)
-    lammps.test_time_to_solution         # 4 runs of the small r15 specimen, 14 deck errors (~60 s at load 8)
+    lammps.test_time_to_solution         # 4 runs of the small r15 specimen, 15 deck errors (30 s at load 3.5, 48 s at 8)
     liggghts.test_compression            # the compression experiment in both engines
     # closed-form verification and hard cases (docs/verification.md): longer
     # runs; a change of the law also shows in the quick reference tests
