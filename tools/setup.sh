@@ -34,11 +34,15 @@ export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_NUM_THREADS
 case "$what" in
   run)
     # the calibrated concrete: random packing, bonds to near neighbours
-    # (interaction range 1.5), softening bonds (inputs/materials/calibrated.r15.in)
+    # (interaction range 1.5), softening and crushing bonds
+    # (inputs/materials/calibrated.r15.in), loaded to 1.5 x its peak strain
+    # with the time-to-solution option (tts 1: 0.2 /s, 0.05 /s from the first
+    # break, docs/speed_vs_error.md); atom snapshots every 5e-5 of strain
+    # for the elastic fit
     mkdir -p "$ROOT/out/compression"
     cd "$ROOT/out/compression"
     mpirun --oversubscribe -np "$JOBS" "$BUILD/lmp-mortar" -in "$ROOT/inputs/compression/in.compression" \
-        -var packing random -var range 1.5 -var sdir "$ROOT/inputs/compression"
+        -var packing random -var range 1.5 -var sdir "$ROOT/inputs/compression" -var tts 1 -var estage 5e-5
     # E, nu, fc, the strain at the peak and the stress-strain figure
     PYTHONPATH="$ROOT/tools" /usr/bin/python3 -m mortar_analysis material "$ROOT/out/compression" \
         --json "$ROOT/out/compression/material.json"

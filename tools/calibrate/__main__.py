@@ -179,7 +179,7 @@ def write_include(path, coef, meas, tgt, small, history, held=()):
     for k in coef:
         if k.startswith("note"):
             continue
-        lines.append(f"variable {k:5s} index {coef[k]:.6g}")
+        lines.append(f"variable {k:5s} index {float(coef[k])!r}")    # round-trip: a deck run repeats the iteration
     # the bond tension is kt_c x dmean x ft_c: the tests ran with the target
     # ft, so a deck reproduces them only with it
     lines.append(f"variable ft_c  index {tgt['ft']:.6g}")
