@@ -73,13 +73,19 @@ def test_fracture_energy_factor_scales_with_gf():
     # GF ~ kg_c (the work of separation of the bonds a crack cuts)
     new = update(SOFT, soft_meas(GF=274.0), TARGET_SOFT, history=[])
     assert new["kg_c"] == pytest.approx(0.05)
-    assert new["kgs_c"] == 1.0 and "note_kgs" not in new      # shape targets met: kept
+    assert new["kgs_c"] == 1.0                                  # never adjusted
 
 
-def test_shear_energy_doubled_while_the_curve_is_too_brittle():
-    new = update(SOFT, soft_meas(secant_ratio=0.95, post13=0.1), TARGET_SOFT, history=[])
-    assert new["kgs_c"] == pytest.approx(2.0) and "note_kgs" in new
-    assert "secant_ratio" in new["note_kgs"] and "strain_at_peak" not in new["note_kgs"]
+def test_crushing_force_lowered_while_the_curve_is_too_straight():
+    crushing = dict(SOFT, crush_c=6.0, crs_c=0.23)
+    new = update(crushing, soft_meas(secant_ratio=0.95, post13=0.1), TARGET_SOFT, history=[])
+    assert new["crush_c"] == pytest.approx(6.0 * 0.85) and "note_crush" in new
+    assert new["crs_c"] == 0.23 and new["kgs_c"] == 1.0     # the other shape coefficients kept
+    # the curve bends enough (secant <= 0.7): crush_c kept; without crushing nothing to lower
+    kept = update(crushing, soft_meas(secant_ratio=0.7), TARGET_SOFT, history=[])
+    assert kept["crush_c"] == 6.0 and "note_crush" not in kept
+    off = update(dict(crushing, crush_c=0.0), soft_meas(secant_ratio=0.95), TARGET_SOFT, history=[])
+    assert off["crush_c"] == 0.0 and "note_crush" not in off
 
 
 def test_verdict_bands_of_issue_12():
