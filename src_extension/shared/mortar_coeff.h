@@ -104,6 +104,14 @@ inline Laws parse_laws(const std::string &where,
                        number_text(v));
     return v;
   };
+  // a tangent slope over kn, default 0, in [0, 1) (1 would be no yield at all)
+  auto hardening_slope = [&](const char *key, const char *what) {
+    const double v = value(key, 0.0);
+    if (!(v >= 0.0 && v < 1.0))
+      throw InputError(where + ": " + key + " must be in [0, 1) (" + what + "), got " +
+                       number_text(v));
+    return v;
+  };
   if (given("gn")) {
     if (!(strength.tension > 0.0) || !std::isfinite(strength.tension))
       throw InputError(where + ": gn (normal softening) needs a finite 'tension Ft' > 0: Ft is "
@@ -117,10 +125,7 @@ inline Laws parse_laws(const std::string &where,
                                "give 'tension Ft gn G' too");
     laws.normal = NormalLaw::crushing;
     laws.crush = positive("crush");
-    laws.crush_slope = value("crushslope", 0.0);
-    if (!(laws.crush_slope >= 0.0 && laws.crush_slope < 1.0))
-      throw InputError(where + ": crushslope must be in [0, 1) (the hardening slope of the "
-                               "crushing over kn), got " + number_text(laws.crush_slope));
+    laws.crush_slope = hardening_slope("crushslope", "the hardening slope of the crushing over kn");
   } else if (given("crushslope")) {
     throw InputError(where + ": crushslope belongs to the crushing law: give 'crush Fc' too");
   }
@@ -133,10 +138,7 @@ inline Laws parse_laws(const std::string &where,
                                "force: leave tension out (inf)");
     laws.normal = NormalLaw::steel;
     laws.fy = positive("yield");
-    laws.harden = value("harden", 0.0);
-    if (!(laws.harden >= 0.0 && laws.harden < 1.0))
-      throw InputError(where + ": harden must be in [0, 1) (the hardening slope over kn), got " +
-                       number_text(laws.harden));
+    laws.harden = hardening_slope("harden", "the hardening slope over kn");
     laws.rupture = value("rupture", kInfinity);
     if (!(laws.rupture > 0.0))
       throw InputError(where + ": rupture must be a strain > 0 or inf, got " +
