@@ -27,8 +27,8 @@ set(MORTAR_SLOW_TESTS
     # the seed's experiments (small decks)
     lammps.test_experiments_compression lammps.test_experiments_frame
     lammps.test_experiments_rc_wall lammps.test_experiments_scenes
-    lammps.test_experiments_wall lammps.test_calibrate_r15   # the r15 tension test (~30 s)
-    lammps.test_rate_quasi_static        # 4 runs of the small r15 specimen (~40 s)
+    lammps.test_experiments_wall lammps.test_calibrate_r15   # the r15 tension and compression tests (~45 s)
+    lammps.test_rate_quasi_static        # 4 runs of the small r15 specimen (194-313 s in CI: the 0.025 /s pair)
     lammps.test_time_to_solution         # 4 runs of the small r15 specimen, 15 deck errors (30 s at load 3.5, 48 s at 8)
     liggghts.test_compression            # the compression experiment in both engines
     # closed-form verification and hard cases (docs/verification.md): longer
