@@ -133,6 +133,9 @@ INELASTIC = {
     # the laws' full lanes, as near a crack
     "mortar_softening_damaged": "tension 0.02 gn 1000 cohesion 0.02 friction 0.5 gs 1000",
     "mortar_steel_yielding": "yield 0.02 harden 0.05",
+    # the crushing law (session 5): elastic, and every bond crushed or softened
+    "mortar_crushing": "tension 10 gn 10 crush 10 crushslope 0.2",
+    "mortar_crushing_flowing": "tension 0.02 gn 1000 crush 0.02 crushslope 0.2",
 }
 for _name, _laws in INELASTIC.items():
     VARIANTS[_name] = ("bond_style      mortar\n"
