@@ -46,8 +46,10 @@ def parse_point(words: list[str]) -> dict[str, float]:
     return point
 
 
-def run_point(point: dict[str, float], rate: float, np_: int, tension: bool) -> dict:
+def run_point(point: dict[str, float], rate: float, np_: int, tension: bool,
+              scene: dict[str, str] | None = None) -> dict:
     var = {k: repr(v) for k, v in point.items()}
+    var.update(scene or {})
     var["ft_c"] = repr(TARGET_SOFT["ft"])
     t0 = time.time()
     com = run_test("compression", dict(var, epost=2e-4), np_=np_, range_=1.5, rate=rate)
@@ -79,13 +81,25 @@ def main(argv=None) -> int:
     ap.add_argument("--rate", type=float, default=0.1, help="strain rate (1/s)")
     ap.add_argument("--np", type=int, default=2, help="MPI ranks")
     ap.add_argument("--tension", action="store_true", help="also the tension test (ft, G_F)")
+    ap.add_argument("--data", type=Path, help="another packing of the specimen's size (a tools/scenes "
+                    "data file, e.g. of other disc sizes: python3 -m scenes build specimen --range "
+                    "1.5 --psd ...); needs --sinc")
+    ap.add_argument("--sinc", type=Path, help="its scene include")
     ap.add_argument("--json", type=Path, help="write the rows here")
     ap.add_argument("--markdown", help="write the table here (- = stdout)")
     args = ap.parse_args(argv)
     points = [parse_point(p) for p in args.point]
+    if (args.data is None) != (args.sinc is None):
+        ap.error("--data and --sinc go together")
+    scene = None
+    if args.data:
+        for f in (args.data, args.sinc):
+            if not f.is_file():
+                ap.error(f"{f}: no such file")
+        scene = dict(data=str(args.data.resolve()), sinc=str(args.sinc.resolve()))
     rows = []
     for n, p in enumerate(points, start=1):
-        row = run_point(p, args.rate, args.np, args.tension)
+        row = run_point(p, args.rate, args.np, args.tension, scene)
         rows.append(row)
         print(f"[{n}/{len(points)}] {p}: fc {row['fc'] / 1e6:.2f} MPa, strain at fc "
               f"{row['strain_at_peak']:.3e}, secant {row['secant_ratio']:.3f}, post13 "
@@ -93,7 +107,7 @@ def main(argv=None) -> int:
                                         if args.tension else "") + f" ({row['seconds']} s)",
               flush=True)
         if args.json:
-            args.json.write_text(json.dumps(dict(rate=args.rate, ranks=args.np, rows=rows),
+            args.json.write_text(json.dumps(dict(rate=args.rate, ranks=args.np, scene=scene, rows=rows),
                                             indent=1) + "\n")
     table = markdown(rows)
     if args.markdown == "-":
