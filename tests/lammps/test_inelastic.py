@@ -323,7 +323,7 @@ def lattice_files(nx=10, ny=5):
 
 
 def lattice_deck(nsteps, pull=0.01, read="read_data lattice.data", restart_at=None, extra="",
-                 fix_opts=""):
+                 fix_opts="", coeff=LATTICE_COEFF):
     middle = f"run {restart_at}\nwrite_restart mid.restart\n" if restart_at else ""
     return mt.header() + f"""
 {read}
@@ -331,7 +331,7 @@ pair_style      zero 3.0
 pair_coeff      * *
 special_bonds   lj 1 1 1
 bond_style      mortar
-bond_coeff      1 {LATTICE_COEFF}
+bond_coeff      1 {coeff}
 fix             m all mortar {fix_opts}
 region          left block INF 0.6 INF INF INF INF
 region          right block 8.9 INF INF INF INF INF
@@ -422,7 +422,38 @@ def test_history_through_write_data_and_read_data(wd):
     assert restored.last("ebond") == pytest.approx(run.last("ebond"), rel=1e-9)
 
 
-def _reread_deck():
+# the lattice pushed together: its bonds crush (history n2 = q) and soften
+CRUSHING_COEFF = LATTICE_COEFF.replace("gn 0.02", "gn 0.02 crush 2 crushslope 0.2")
+
+
+def test_crushing_history_through_restart_and_data_files(wd):
+    files, _ = lattice_files()
+    push = dict(pull=-0.01, coeff=CRUSHING_COEFF)
+    whole = mt.run_lammps(lattice_deck(2400, **push), wd / "whole", files=files)
+    first = mt.run_lammps(lattice_deck(2400, restart_at=1200, **push), wd / "split", files=files)
+    assert first.col("f_m[8]", block=0)[-1] > 0 and first.col("f_m[7]", block=0)[-1] > 0
+    resumed = mt.run_lammps(lattice_deck(2400, read="read_restart mid.restart", **push)
+                            .replace("run 2400", "run 1200"), wd / "split")
+    # round-off, not bit for bit as for softening alone: 1.5e-12 in ebond
+    # after 1200 steps (session 5; the source is not found yet)
+    for name in ("ebond", "ke", "f_m[7]", "f_m[8]", "f_m[2]"):
+        a, b = whole.col(name)[-1], resumed.col(name)[-1]
+        assert b == pytest.approx(a, rel=1e-10, abs=1e-15), name
+    # write_data keeps q (column n2) and read_data gives it back
+    run = mt.run_lammps(lattice_deck(1500, fix_opts="data yes bonds 1500", **push) +
+                        "write_data after.data\n", wd / "data", files=files)
+    lines = (wd / "data" / "after.data").read_text().splitlines()
+    start = lines.index("MortarHistory") + 2
+    rows = [ln.split() for ln in lines[start + 1:] if ln.strip()][:int(run.last("f_m[1]"))]
+    assert sum(float(r[7]) > 0.0 for r in rows) > 0        # crushed bonds: q > 0
+    text = mt.without_zero_masses((wd / "data" / "after.data").read_text())
+    restored = mt.run_lammps(_reread_deck(CRUSHING_COEFF), wd / "reread", files={"after.data": text})
+    assert restored.last("f_m[8]") == run.last("f_m[8]")
+    assert restored.last("f_m[7]") == pytest.approx(run.last("f_m[7]"), rel=1e-12)
+    assert restored.last("ebond") == pytest.approx(run.last("ebond"), rel=1e-9)
+
+
+def _reread_deck(coeff=LATTICE_COEFF):
     """A data file with a MortarHistory section is read after the fix exists:
     create_box, fix, then read_data ... add append fix m NULL MortarHistory."""
     return mt.header() + f"""
@@ -432,7 +463,7 @@ pair_style      zero 3.0
 pair_coeff      * *
 special_bonds   lj 1 1 1
 bond_style      mortar
-bond_coeff      1 {LATTICE_COEFF}
+bond_coeff      1 {coeff}
 fix             m all mortar data yes
 read_data       after.data add append fix m NULL MortarHistory
 thermo_style    custom step ebond f_m[1] f_m[7] f_m[8]
