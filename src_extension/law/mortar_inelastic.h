@@ -33,10 +33,27 @@ namespace mortar {
 // damage, never healing). Unloading and reloading follow the secant to the
 // origin, F = F_env(dmax) d / dmax; in compression (d < 0) the undamaged kn
 // acts (crack closure). The bond is broken once dmax >= d_u.
+//
+// Bilinear envelope (bond_coeff ... gn G knee R kneeopen X): the falling
+// branch has a knee of force R Ft at the fraction X of its length,
+//   d_k = d0 + X (d_u - d0),  F(d_k) = R Ft,   0 < R, X and R + X < 1
+// (the knee below the straight line: the branch steepens first, then a
+// long tail; R + X = 1 would be the linear law). With the same G the
+// branch is longer: the work beyond the peak W = G - Ft d0 / 2 is
+// Ft (d_u - d0) (R + X) / 2, so d_u - d0 = 2 W / (Ft (R + X)). R = X = 0.2
+// is the shape of fib Model Code 2010 eq. 5.1-10 (sigma = fctm (1 - 0.8
+// w/w1) down to 0.2 fctm at w1 = G_F/fctm, then to zero at wc = 5 w1),
+// with the opening beyond the peak d - d0 for the crack opening w (they
+// differ by the elastic recovery (Ft - F)/kn, small against d_u - d0 for
+// the bonds of docs/materials.md). The steep part lets a crack localise,
+// the tail keeps it bridged (Hillerborg-type bilinear softening of
+// Petersson 1981). R = 0 (the default): the linear law.
 struct NormalSoftening {
   double kn = 0.0;    // force/distance
   double ft = 0.0;    // peak force
   double g = 0.0;     // work of separation, force x distance
+  double knee = 0.0;       // R: force at the knee / Ft (0: linear)
+  double knee_open = 0.2;  // X: where the knee lies along the falling branch
 };
 
 // G below which the softening branch would rise (snap-back): an input error.
@@ -46,12 +63,62 @@ inline double smallest_work_of_separation(double kn, double ft) { return ft * ft
 // the engines' force loops can evaluate them for many bonds at once (one
 // vector lane per bond); results are the same either way.
 
+// The constants of a softening law (per type where the springs are: the
+// force loops compute them once per type, out of the lanes).
+struct SofteningConstants {
+  double kn, ft, g;
+  double d0, du, slope;    // peak opening, ultimate opening, slope of the tail (to du)
+  double steep, d1;        // the first segment: its slope and its zero (d1 = du when linear)
+  double dk, fk;           // the knee: opening and force (du and 0 when linear)
+  double peak_work;        // Ft d0 / 2, the work up to the peak
+  double knee_work;        // the work from d0 to the knee under the first segment
+};
+
+MORTAR_INLINE SofteningConstants softening_constants(const NormalSoftening &p)
+{
+  // selects rather than a branch on the law's shape: the force loops call
+  // this in their lanes (kn is per bond); the per-type ratios below are
+  // hoisted out of the loops, and each bond pays one more division
+  const bool bilinear = p.knee > 0.0;
+  const double ratio_steep = (1.0 - p.knee) / p.knee_open;    // steep = ratio Ft / length
+  const double ratio_tail = p.knee / (1.0 - p.knee_open);      // slope = ratio Ft / length
+  SofteningConstants c;
+  c.kn = p.kn;
+  c.ft = p.ft;
+  c.g = p.g;
+  c.d0 = p.ft / p.kn;
+  c.peak_work = 0.5 * p.ft * c.d0;
+  // bilinear: the branch's length from the work beyond the peak
+  const double length = (p.g - c.peak_work) * (2.0 / (p.ft * (p.knee + p.knee_open)));
+  const double per_length = p.ft / length;
+  // linear: as before the knee existed, bit for bit (both segments the one line)
+  const double linear_du = 2.0 * p.g / p.ft;
+  const double linear_slope = p.ft / (linear_du - c.d0);
+  c.du = bilinear ? c.d0 + length : linear_du;
+  c.dk = bilinear ? c.d0 + p.knee_open * length : linear_du;
+  c.fk = bilinear ? p.knee * p.ft : 0.0;
+  c.steep = bilinear ? ratio_steep * per_length : linear_slope;
+  c.d1 = bilinear ? c.d0 + length * (1.0 / ratio_steep) : linear_du;
+  c.slope = bilinear ? ratio_tail * per_length : linear_slope;
+  c.knee_work = bilinear ? 0.5 * (p.ft + c.fk) * (c.dk - c.d0) : p.g - c.peak_work;
+  return c;
+}
+
+// The envelope beyond the peak opening d0 (up to du): the knee lies below
+// the straight line, so the envelope is the larger of its two segments
+// (one select, no test of which segment: the same for the linear law).
+MORTAR_INLINE double falling_branch(const SofteningConstants &p, double d)
+{
+  const double first = p.steep * (p.d1 - d), tail = p.slope * (p.du - d);
+  return first > tail ? first : tail;
+}
+
 MORTAR_INLINE double softening_envelope(const NormalSoftening &p, double d)
 {
-  const double d0 = p.ft / p.kn, du = 2.0 * p.g / p.ft;
-  const double slope = p.ft / (du - d0);    // of the falling branch (per type: hoisted)
-  return d <= d0 ? p.kn * d : (d >= du ? 0.0 : slope * (du - d));
+  const SofteningConstants c = softening_constants(p);
+  return d <= c.d0 ? p.kn * d : (d >= c.du ? 0.0 : falling_branch(c, d));
 }
+
 
 // The flags of these results are 64-bit ints, not bools: GCC 12 keeps a
 // struct with a bool member in memory, which stops the force loops'
@@ -70,9 +137,9 @@ MORTAR_INLINE SofteningResult softening_normal(const NormalSoftening &p, double 
 {
   const double reached = d > dmax ? d : dmax;
   dmax = reached;
-  const double d0 = p.ft / p.kn, du = 2.0 * p.g / p.ft;
+  const double d0 = p.ft / p.kn;
   const double secant = reached <= d0 ? p.kn : softening_envelope(p, reached) / reached;
-  return {d <= 0.0 ? p.kn * d : secant * d, reached >= du};
+  return {d <= 0.0 ? p.kn * d : secant * d, reached >= softening_constants(p).du};
 }
 
 // ---------------------------------------------------------------------------
@@ -295,42 +362,24 @@ MORTAR_INLINE CrushResult crushing_flow(const Crushing &p, double d, double &q,
 // Normal softening with the largest opening dmax: the area under the
 // envelope up to dmax less the energy the secant still stores there
 // (damage dissipates only while dmax grows, so this is path-independent).
-MORTAR_INLINE double softening_normal_dissipation(const NormalSoftening &p, double dmax)
-{
-  const double d0 = p.ft / p.kn, du = 2.0 * p.g / p.ft;
-  const double f = softening_envelope(p, dmax);
-  const double partial = 0.5 * p.ft * d0 + 0.5 * (p.ft + f) * (dmax - d0) - 0.5 * f * dmax;
-  return dmax <= d0 ? 0.0 : (dmax >= du ? p.g : partial);
-}
-
-// The constants of a softening law (per type where the springs are: the
-// force loops compute them once per type, out of the lanes).
-struct SofteningConstants {
-  double kn, ft, g;
-  double d0, du, slope;    // peak opening, ultimate opening, slope of the falling branch
-  double peak_work;        // Ft d0 / 2, the work up to the peak
-};
-
-MORTAR_INLINE SofteningConstants softening_constants(const NormalSoftening &p)
-{
-  SofteningConstants c;
-  c.kn = p.kn;
-  c.ft = p.ft;
-  c.g = p.g;
-  c.d0 = p.ft / p.kn;
-  c.du = 2.0 * p.g / p.ft;
-  c.slope = p.ft / (c.du - c.d0);
-  c.peak_work = 0.5 * p.ft * c.d0;
-  return c;
-}
-
-// softening_normal_dissipation at dmax, with fall = slope (du - dmax) given
-// (the envelope there when d0 < dmax < du).
+// softening_normal_dissipation at dmax, with fall = falling_branch(p, dmax)
+// given (the envelope there when d0 < dmax < du): the area under the
+// envelope up to dmax (the trapezoids of the segments) less the secant's
+// stored energy fall dmax / 2.
 MORTAR_INLINE double softening_dissipation(const SofteningConstants &p, double dmax, double fall)
 {
-  const double partial =
+  const double before_knee =
       p.peak_work + 0.5 * (p.ft + fall) * (dmax - p.d0) - 0.5 * fall * dmax;
+  const double beyond_knee =
+      p.peak_work + p.knee_work + 0.5 * (p.fk + fall) * (dmax - p.dk) - 0.5 * fall * dmax;
+  const double partial = dmax <= p.dk ? before_knee : beyond_knee;
   return dmax <= p.d0 ? 0.0 : (dmax >= p.du ? p.g : partial);
+}
+
+MORTAR_INLINE double softening_normal_dissipation(const NormalSoftening &p, double dmax)
+{
+  const SofteningConstants c = softening_constants(p);
+  return softening_dissipation(c, dmax, softening_envelope(p, dmax));
 }
 
 // ---------------------------------------------------------------------------
@@ -344,6 +393,7 @@ struct Laws {
   NormalLaw normal = NormalLaw::brittle;
   ShearLaw shear = ShearLaw::brittle;
   double gn = 0.0;                     // normal work of separation (softening)
+  double knee = 0.0, knee_open = 0.2;  // softening: bilinear knee (force / Ft, place; knee 0: linear)
   double fy = 0.0, harden = 0.0;       // steel: yield force, tangent slope / kn
   double rupture = HUGE_VAL;           // steel: rupture strain
   double crush = HUGE_VAL;             // crushing: compressive yield force
@@ -420,10 +470,11 @@ MORTAR_INLINE LawPart normal_part_of(const Laws &laws, const Springs &k, const S
     // terms computed once (the falling branch at the opening reached is the
     // force's secant and the dissipation's envelope) and no nested selects:
     // the same arithmetic, bit for bit
-    const SofteningConstants p = softening_constants(NormalSoftening{k.kn, s.tension, laws.gn});
-    const double before = softening_dissipation(p, h.normal_a, p.slope * (p.du - h.normal_a));
+    const SofteningConstants p = softening_constants(
+        NormalSoftening{k.kn, s.tension, laws.gn, laws.knee, laws.knee_open});
+    const double before = softening_dissipation(p, h.normal_a, falling_branch(p, h.normal_a));
     const double reached = d > h.normal_a ? d : h.normal_a;
-    const double fall = p.slope * (p.du - reached);    // the envelope beyond d0, up to du
+    const double fall = falling_branch(p, reached);    // the envelope beyond d0, up to du
     // (the selects test doubles: a select on an int's value between doubles
     // stops GCC 12's vectoriser)
     const double secant = reached <= p.d0 ? p.kn : (reached >= p.du ? 0.0 : fall) / reached;
@@ -514,7 +565,8 @@ MORTAR_INLINE LawPart normal_elastic_of(const Laws &laws, const Springs &k, cons
                                         double d, double r0, LaneFlag &elastic)
 {
   if (N == NormalLaw::softening || N == NormalLaw::crushing) {
-    const SofteningConstants p = softening_constants(NormalSoftening{k.kn, s.tension, laws.gn});
+    const SofteningConstants p = softening_constants(
+        NormalSoftening{k.kn, s.tension, laws.gn, laws.knee, laws.knee_open});
     LawPart out;
     // dmax 0: the opening reached is max(d, 0), at most d0 and short of du
     elastic = (d <= p.d0) & (d < p.du) & (0.0 < p.du);

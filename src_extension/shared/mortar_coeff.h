@@ -39,14 +39,15 @@ struct BondCoeff {
 
 // The keywords bond_coeff accepts, for the messages.
 constexpr const char *kCoeffKeywords =
-    "kn ks vp vs tension cohesion friction damp gn crush crushslope gs yield harden rupture "
+    "kn ks vp vs tension cohesion friction damp gn knee kneeopen crush crushslope gs yield harden "
+    "rupture "
     "bondslip s1 s2 s3 residual shape";
-constexpr int kCoeffDoubles = 25;    // size of the binary form (pack_coeff)
+constexpr int kCoeffDoubles = 27;    // size of the binary form (pack_coeff)
 // First value of the binary form: its layout (restart files of the styles
 // before the inelastic laws start with 0 or 1 there).
-// 3: with the crushing law (2: the laws of issue 11; such files are refused
-// with the message of unpack_coeff).
-constexpr double kCoeffFormat = 3.0;
+// 4: with the bilinear softening (3: the crushing law, 2: the laws of
+// issue 11; such files are refused with the message of unpack_coeff).
+constexpr double kCoeffFormat = 4.0;
 
 inline std::string number_text(double v)
 {
@@ -73,7 +74,7 @@ inline double parse_value(const std::string &where, const std::string &key,
 
 inline bool is_law_keyword(const std::string &key)
 {
-  for (const char *k : {"gn", "crush", "crushslope", "gs", "yield", "harden", "rupture",
+  for (const char *k : {"gn", "knee", "kneeopen", "crush", "crushslope", "gs", "yield", "harden", "rupture",
                          "bondslip", "s1", "s2", "s3", "residual", "shape"})
     if (key == k) return true;
   return false;
@@ -118,6 +119,26 @@ inline Laws parse_laws(const std::string &where,
                                "the peak of the softening law");
     laws.normal = NormalLaw::softening;
     laws.gn = positive("gn");
+  }
+  if (given("knee")) {
+    if (!given("gn"))
+      throw InputError(where + ": knee (bilinear softening) shapes the normal softening: give "
+                               "'tension Ft gn G' too");
+    laws.knee = value("knee", 0.0);
+    laws.knee_open = value("kneeopen", laws.knee_open);
+    if (!(laws.knee > 0.0 && laws.knee < 1.0))
+      throw InputError(where + ": knee (the force at the knee / Ft) must be in (0, 1), got " +
+                       number_text(laws.knee));
+    if (!(laws.knee_open > 0.0 && laws.knee_open < 1.0))
+      throw InputError(where + ": kneeopen (where the knee lies along the falling branch) must "
+                               "be in (0, 1), got " + number_text(laws.knee_open));
+    if (!(laws.knee + laws.knee_open < 1.0))
+      throw InputError(where + ": knee + kneeopen must be < 1 (the knee below the straight "
+                               "line from the peak to the end: the branch steepens first), got " +
+                       number_text(laws.knee) + " + " + number_text(laws.knee_open) +
+                       "; knee + kneeopen = 1 is the linear law: leave knee out");
+  } else if (given("kneeopen")) {
+    throw InputError(where + ": kneeopen belongs to the bilinear softening: give 'knee R' too");
   }
   if (given("crush")) {
     if (!given("gn"))
@@ -303,6 +324,8 @@ inline std::string coeff_text(const BondCoeff &c)
   const Laws &laws = c.laws;
   if (laws.normal == NormalLaw::softening || laws.normal == NormalLaw::crushing)
     s += " gn " + number_text(laws.gn);
+  if (laws.knee > 0.0)
+    s += " knee " + number_text(laws.knee) + " kneeopen " + number_text(laws.knee_open);
   if (laws.normal == NormalLaw::crushing)
     s += " crush " + number_text(laws.crush) + " crushslope " + number_text(laws.crush_slope);
   if (laws.normal == NormalLaw::steel)
@@ -327,7 +350,7 @@ inline void pack_coeff(const BondCoeff &c, double *out)
                                    static_cast<double>(l.normal), static_cast<double>(l.shear),
                                    l.gn, l.fy, l.harden, l.rupture, l.gs, l.slip.fmax, l.slip.s1,
                                    l.slip.s2, l.slip.s3, l.slip.fres, l.slip.alpha, l.crush,
-                                   l.crush_slope};
+                                   l.crush_slope, l.knee, l.knee_open};
   for (int k = 0; k < kCoeffDoubles; k++) out[k] = v[k];
 }
 
@@ -366,6 +389,8 @@ inline BondCoeff unpack_coeff(const double *in)
   l.slip.alpha = in[22];
   l.crush = in[23];
   l.crush_slope = in[24];
+  l.knee = in[25];
+  l.knee_open = in[26];
   return c;
 }
 

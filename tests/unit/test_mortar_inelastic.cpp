@@ -69,6 +69,62 @@ TEST(NormalSoftening, SmallestWorkOfSeparation)
   EXPECT_DOUBLE_EQ(smallest_work_of_separation(1000.0, 2.0), 0.002);    // d_u = d0
 }
 
+// ---- bilinear normal softening (knee R, kneeopen X) -----------------------
+
+namespace {
+// kn 1000, Ft 2, G 0.01: d0 = 0.002, W = G - Ft d0/2 = 0.008; with the MC2010
+// shape R = X = 0.2 the branch is 2 W / (Ft (R + X)) = 0.02 long: the knee
+// (0.4) at d = 0.002 + 0.2 x 0.02 = 0.006, the end at du = 0.022
+const NormalSoftening kBilinear{1000.0, 2.0, 0.01, 0.2, 0.2};
+}    // namespace
+
+TEST(BilinearSoftening, ThreePointsOfTheEnvelope)
+{
+  const NormalSoftening &p = kBilinear;
+  const SofteningConstants c = softening_constants(p);
+  EXPECT_NEAR(c.dk, 0.006, 1e-15);
+  EXPECT_NEAR(c.du, 0.022, 1e-15);
+  EXPECT_DOUBLE_EQ(softening_envelope(p, 0.002), 2.0);                   // the peak
+  EXPECT_NEAR(softening_envelope(p, 0.006), 0.4, 1e-12);                 // the knee
+  EXPECT_NEAR(softening_envelope(p, 0.004), 2.0 - 1.6 * 0.5, 1e-12);      // first segment
+  EXPECT_NEAR(softening_envelope(p, 0.014), 0.4 * (0.022 - 0.014) / 0.016, 1e-12);    // tail
+  EXPECT_EQ(softening_envelope(p, 0.022), 0.0);
+  double dmax = 0.0;
+  EXPECT_FALSE(softening_normal(p, 0.0219, dmax).broken);
+  EXPECT_TRUE(softening_normal(p, 0.022, dmax).broken);
+}
+
+TEST(BilinearSoftening, WorkOfSeparationIsGAndDissipationTheAreaLessTheSecantEnergy)
+{
+  const NormalSoftening &p = kBilinear;
+  double dmax = 0.0;
+  const double work = work_along(0.022, 44000, [&](double d) { return softening_normal(p, d, dmax).fn; });
+  EXPECT_NEAR(work, p.g, 1e-6 * p.g);
+  // at every opening: dissipated = work to there - F d / 2 (the secant's store)
+  for (double end : {0.003, 0.006, 0.0065, 0.01, 0.02}) {
+    double dm = 0.0;
+    const double w = work_along(end, 20000, [&](double d) { return softening_normal(p, d, dm).fn; });
+    const double stored = 0.5 * softening_envelope(p, end) * end;
+    EXPECT_NEAR(softening_normal_dissipation(p, end), w - stored, 1e-7 * p.g) << end;
+  }
+}
+
+TEST(BilinearSoftening, KneeAndLinearLawAgreeWhereTheyShouldAndOnlyThere)
+{
+  // the knee on the straight line (R + X = 1, which bond_coeff refuses as
+  // the linear law) gives the linear envelope to round-off
+  const NormalSoftening linear{1000.0, 2.0, 0.01};
+  const NormalSoftening on_line{1000.0, 2.0, 0.01, 0.4, 0.6};
+  for (double d : {0.001, 0.002, 0.003, 0.005, 0.008, 0.0099})
+    EXPECT_NEAR(softening_envelope(on_line, d), softening_envelope(linear, d), 1e-12) << d;
+  // without a knee the constants are the linear law's, bit for bit
+  const SofteningConstants c = softening_constants(linear);
+  EXPECT_EQ(c.du, 2.0 * 0.01 / 2.0);
+  EXPECT_EQ(c.slope, 2.0 / (c.du - 0.002));
+  EXPECT_EQ(c.steep, c.slope);
+  EXPECT_EQ(c.dk, c.du);
+}
+
 // ---- shear softening -------------------------------------------------------
 
 TEST(ShearSoftening, TriangleUnderZeroNormalForce)
@@ -289,6 +345,31 @@ TEST(Laws, NormalSofteningBalanceAndSeparation)
   EXPECT_TRUE(normal_part(laws, k, s, 0.0101, 1.0, h).broken);
 }
 
+TEST(Laws, BilinearSofteningBalanceUnloadAndSeparation)
+{
+  Laws laws;
+  laws.normal = NormalLaw::softening;
+  laws.gn = 0.01;
+  laws.knee = 0.2;
+  laws.knee_open = 0.2;
+  const Springs k{1000.0, 500.0, 0.0, 0.0};
+  const Strength s{2.0, kInfinity, 0.0};
+  InelasticState h;
+  // load before the knee, unload into compression, reload beyond it,
+  // unload, reload to separation
+  const Balance b = balance_along(legs({0.005, -0.001, 0.012, 0.0, 0.0221}, 4000), [&](double d) {
+    return normal_part(laws, k, s, d, 1.0, h);
+  });
+  EXPECT_NEAR(b.dissipated, laws.gn, 1e-12);
+  EXPECT_NEAR(b.work, b.energy + b.dissipated, 1e-6 * laws.gn);
+  EXPECT_TRUE(normal_part(laws, k, s, 0.0221, 1.0, h).broken);
+  // the secant after the knee: F(0.006) = 0.4 reached, half of it at half the opening
+  InelasticState at;
+  EXPECT_NEAR(normal_part(laws, k, s, 0.006, 1.0, at).force, 0.4, 1e-12);
+  EXPECT_NEAR(normal_part(laws, k, s, 0.003, 1.0, at).force, 0.2, 1e-12);
+  EXPECT_DOUBLE_EQ(normal_part(laws, k, s, -0.001, 1.0, at).force, -1.0);    // closure: kn
+}
+
 TEST(Laws, CrushingThenCrackingFromTheShortenedLength)
 {
   Laws laws;
@@ -485,6 +566,12 @@ TEST(Laws, ElasticLaneIsTheFullStepWhileElastic)
   crush.crush_slope = 0.1;
   check_elastic_lane<NormalLaw::crushing, ShearLaw::brittle>(crush);
   check_elastic_lane<NormalLaw::crushing, ShearLaw::softening>(both_with(crush));
+  Laws knee = crush;
+  knee.knee = 0.2;
+  knee.knee_open = 0.2;
+  check_elastic_lane<NormalLaw::crushing, ShearLaw::brittle>(knee);
+  knee.normal = NormalLaw::softening;
+  check_elastic_lane<NormalLaw::softening, ShearLaw::softening>(both_with(knee));
   Laws slip;
   slip.shear = ShearLaw::bond_slip;
   slip.slip = BondSlip{0.0, 10.0, 0.1, 0.2, 0.5, 4.0, 0.4};
