@@ -33,16 +33,26 @@ X0 = lawpaths.X0
 
 class Softening:
     """Normal softening: linear to Ft, linear envelope to 0 at du = 2G/Ft,
-    secant unloading, kn in compression."""
+    secant unloading, kn in compression. With a knee R at X (bilinear):
+    the envelope through (d0, Ft), (d0 + X L, R Ft), (d0 + L, 0) with
+    L = 2 (G - Ft d0/2) / (Ft (R + X))."""
 
-    def __init__(self, kn, ft, g):
+    def __init__(self, kn, ft, g, knee=0.0, kneeopen=0.2):
         self.kn, self.ft, self.g = kn, ft, g
         self.d0, self.du = ft / kn, 2 * g / ft
+        self.knee = knee
+        if knee:
+            length = 2 * (g - 0.5 * ft * self.d0) / (ft * (knee + kneeopen))
+            self.dk, self.du = self.d0 + kneeopen * length, self.d0 + length
         self.dmax = 0.0
 
     def envelope(self, d):
         if d <= self.d0:
             return self.kn * d
+        if self.knee:
+            pts_d = [self.d0, self.dk, self.du]
+            pts_f = [self.ft, self.knee * self.ft, 0.0]
+            return float(np.interp(d, pts_d, pts_f, right=0.0))
         return max(0.0, self.ft * (self.du - d) / (self.du - self.d0))
 
     def step(self, d):
@@ -61,7 +71,12 @@ class Softening:
         if self.dmax >= self.du:
             return self.g
         f = self.envelope(self.dmax)
-        return 0.5 * self.ft * self.d0 + 0.5 * (self.ft + f) * (self.dmax - self.d0) - 0.5 * f * self.dmax
+        if self.knee and self.dmax > self.dk:    # the trapezoids of both segments
+            fk = self.knee * self.ft
+            area = 0.5 * (self.ft + fk) * (self.dk - self.d0) + 0.5 * (fk + f) * (self.dmax - self.dk)
+        else:
+            area = 0.5 * (self.ft + f) * (self.dmax - self.d0)
+        return 0.5 * self.ft * self.d0 + area - 0.5 * f * self.dmax
 
 
 class Crushing(Softening):
@@ -217,6 +232,33 @@ def test_normal_softening_path(wd):
     assert len(recs) == 1 and recs[0]["mode"] == "tension"
 
 
+def test_bilinear_softening_path(wd):
+    """Load before the knee, unload into compression, reload beyond the
+    knee, unload, reload to separation: the MC2010 shape knee 0.2 kneeopen
+    0.2 (d0 0.002, knee 0.4 at 0.006, du 0.022)."""
+    kn, ft, g = 1000.0, 2.0, 0.01
+    run, d, us, fn, fs = run_path(wd, *case("bilinear"))
+    law = Softening(kn, ft, g, knee=0.2, kneeopen=0.2)
+    assert (law.dk, law.du) == (pytest.approx(0.006), pytest.approx(0.022))
+    brk = first_break_row(run)
+    assert brk is not None
+    for k in range(brk):
+        assert fn[k] == pytest.approx(law.step(d[k]), rel=1e-9, abs=1e-12), k
+        assert run.col("f_m[8]")[k] == (1 if law.dmax > law.d0 else 0), k
+        assert run.col("f_m[7]")[k] == pytest.approx(law.dissipated(), rel=1e-9, abs=1e-15), k
+        assert run.col("ebond")[k] == pytest.approx(0.5 * fn[k] * d[k], rel=1e-9, abs=1e-15)
+    # the path went beyond the knee on the envelope: the force there is the tail's
+    assert law.dmax > law.dk
+    beyond = (d[:brk] > 0.0065) & (d[:brk] >= np.maximum.accumulate(d[:brk]))
+    assert beyond.sum() > 20
+    assert np.allclose(fn[:brk][beyond], 0.4 * (0.022 - d[:brk][beyond]) / 0.016, rtol=1e-9)
+    # separated at du = 0.022, in tension, having dissipated G and no more
+    law.step(d[brk])
+    assert law.broken() and d[brk - 1] < law.du <= d[brk]
+    assert run.col("f_m[3]")[-1] == 1 and run.col("f_m[1]")[-1] == 0
+    assert run.col("f_m[7]")[-1] == pytest.approx(g, rel=1e-9)
+
+
 def test_crushing_path(wd):
     """Crush, open into softening from the crushed length, close (elastic
     within the hardened capacity), open to separation."""
@@ -324,14 +366,15 @@ def lattice_files(nx=10, ny=5):
 
 def lattice_deck(nsteps, pull=0.01, read="read_data lattice.data", restart_at=None, extra="",
                  fix_opts="", coeff=LATTICE_COEFF):
+    """coeff None: no bond_style, no bond_coeff (a restart file's own)."""
     middle = f"run {restart_at}\nwrite_restart mid.restart\n" if restart_at else ""
+    bonds = "" if coeff is None else f"bond_style      mortar\nbond_coeff      1 {coeff}"
     return mt.header() + f"""
 {read}
 pair_style      zero 3.0
 pair_coeff      * *
 special_bonds   lj 1 1 1
-bond_style      mortar
-bond_coeff      1 {coeff}
+{bonds}
 fix             m all mortar {fix_opts}
 region          left block INF 0.6 INF INF INF INF
 region          right block 8.9 INF INF INF INF INF
@@ -453,9 +496,44 @@ def test_crushing_history_through_restart_and_data_files(wd):
     assert restored.last("ebond") == pytest.approx(run.last("ebond"), rel=1e-9)
 
 
+# the lattice pulled apart with the bilinear softening
+BILINEAR_COEFF = LATTICE_COEFF.replace("gn 0.02", "gn 0.02 knee 0.2 kneeopen 0.25")
+
+
+def test_bilinear_coefficients_through_restart_and_data_files(wd):
+    """The knee lives in the bond coefficients: a restart that does not give
+    bond_coeff again, and a data file read without bond_coeff, continue
+    the bilinear law (a lost knee would be the linear law: other forces)."""
+    files, _ = lattice_files()
+    pull = dict(coeff=BILINEAR_COEFF)
+    whole = mt.run_lammps(lattice_deck(2400, **pull), wd / "whole", files=files)
+    linear = mt.run_lammps(lattice_deck(2400), wd / "linear", files=files)
+    first = mt.run_lammps(lattice_deck(2400, restart_at=1200, **pull), wd / "split", files=files)
+    assert first.col("f_m[8]", block=0)[-1] > 0    # softening under way at the restart
+    resumed = mt.run_lammps(lattice_deck(2400, read="read_restart mid.restart", coeff=None)
+                            .replace("run 2400", "run 1200"), wd / "split")
+    # round-off, as for crushing (3.7e-12 in ebond after 1200 steps, the same
+    # whether bond_coeff is given again or not: not the coefficients)
+    for name in ("ebond", "ke", "f_m[7]", "f_m[8]", "f_m[2]"):
+        a, b = whole.col(name)[-1], resumed.col(name)[-1]
+        assert b == pytest.approx(a, rel=1e-10, abs=1e-15), name
+    assert whole.last("ebond") != pytest.approx(linear.last("ebond"), rel=1e-3)
+    # write_data writes the knee with the coefficients; read back without bond_coeff
+    run = mt.run_lammps(lattice_deck(1500, fix_opts="data yes bonds 1500", **pull) +
+                        "write_data after.data\n", wd / "data", files=files)
+    text = (wd / "data" / "after.data").read_text()
+    assert "knee 0.20000000000000001 kneeopen 0.25" in text
+    restored = mt.run_lammps(_reread_deck(None), wd / "reread",
+                             files={"after.data": mt.without_zero_masses(text)})
+    assert restored.last("f_m[8]") == run.last("f_m[8]") > 0
+    assert restored.last("ebond") == pytest.approx(run.last("ebond"), rel=1e-9)
+
+
 def _reread_deck(coeff=LATTICE_COEFF):
     """A data file with a MortarHistory section is read after the fix exists:
-    create_box, fix, then read_data ... add append fix m NULL MortarHistory."""
+    create_box, fix, then read_data ... add append fix m NULL MortarHistory.
+    coeff None: the data file's Bond Coeffs give the coefficients."""
+    bond_coeff = "" if coeff is None else f"bond_coeff      1 {coeff}"
     return mt.header() + f"""
 region          box block -2 16 -2 6 -0.5 0.5
 create_box      1 box bond/types 1 extra/bond/per/atom 8
@@ -463,7 +541,7 @@ pair_style      zero 3.0
 pair_coeff      * *
 special_bonds   lj 1 1 1
 bond_style      mortar
-bond_coeff      1 {coeff}
+{bond_coeff}
 fix             m all mortar data yes
 read_data       after.data add append fix m NULL MortarHistory
 thermo_style    custom step ebond f_m[1] f_m[7] f_m[8]
@@ -496,6 +574,11 @@ run 0
     ("kn 1000 ks 500 tension 2 gn 0.1 crush 0", "crush must be a finite number > 0"),
     ("kn 1000 ks 500 tension 2 gn 0.1 crush 5 crushslope 1", "crushslope must be in [0, 1)"),
     ("kn 1000 ks 500 tension 2 gn 0.1 crushslope 0.1", "give 'crush Fc' too"),
+    ("kn 1000 ks 500 tension 2 knee 0.2", "knee (bilinear softening) shapes the normal softening"),
+    ("kn 1000 ks 500 tension 2 gn 0.1 knee 1", "knee (the force at the knee / Ft) must be in (0, 1)"),
+    ("kn 1000 ks 500 tension 2 gn 0.1 knee 0.2 kneeopen 0", "kneeopen (where the knee lies"),
+    ("kn 1000 ks 500 tension 2 gn 0.1 knee 0.5 kneeopen 0.5", "knee + kneeopen must be < 1"),
+    ("kn 1000 ks 500 tension 2 gn 0.1 kneeopen 0.2", "give 'knee R' too"),
 ])
 def test_bad_law_keywords(wd, coeff, words):
     msg = mt.expect_error(path_deck(coeff, [(0, 0, 1)]), wd, files=two_discs())
