@@ -91,13 +91,16 @@ def test_same_as_lammps(tmp_path, case):
         out["liggghts"]["run"].blocks[0][0, 1]                 # intact + broken = created
 
 
-# the inelastic laws (bond_coeff gn, crush, gs, yield, bondslip): the same kernel
+# the inelastic laws (bond_coeff gn, knee, crush, gs, yield, bondslip): the same kernel
 # behind both adapters, the same history
 INELASTIC_CASES = {
     "softening-normal-and-shear": (0.45, "kn 900 ks 300 tension 0.3 gn 1e-4 cohesion 0.25 "
                                          "friction 0.5 gs 2e-4"),
     "crushing-and-shear-softening": (0.45, "kn 900 ks 300 tension 0.3 gn 1e-4 crush 0.1 "
                                            "crushslope 0.2 cohesion 0.25 friction 0.5 gs 2e-4"),
+    "bilinear-crushing-and-shear-softening": (0.45, "kn 900 ks 300 tension 0.3 gn 1e-4 knee 0.2 "
+                                                    "kneeopen 0.2 crush 0.1 crushslope 0.2 "
+                                                    "cohesion 0.25 friction 0.5 gs 2e-4"),
     "steel-and-bondslip-vp-damped": (0.45, "vp 30 vs 17 yield 0.3 harden 0.05 rupture 0.0008 "
                                            "bondslip 0.2 s1 0.0005 s2 0.001 s3 0.003 damp 0.05"),
 }
