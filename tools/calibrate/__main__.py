@@ -29,6 +29,8 @@ strain / fc), and updates
            docs/materials.md has the sweep that chose both)   [softening]
   kgs_c    kept (the shear energy never acts in these tests: every bond
            that breaks in compression breaks in tension)
+  knee_c, kneeo_c kept (the shape of the bonds' softening: linear, or the
+           bilinear shape of fib MC2010 with --start knee_c=0.2 kneeo_c=0.2)
 
 and writes the result to inputs/materials/calibrated.in (range 1.1) or
 calibrated.r15.in (range 1.5; index variables, included first by
@@ -52,8 +54,10 @@ TARGET = dict(E=27.5e9, nu=0.2, ft=2.5e6, fc=30e6)
 # shape of the compression curve.  E 30 GPa, nu 0.2, ft 2.6 MPa (fctm of
 # C25/30, fib MC2010 Table 5.1-2 / EN 1992-1-1 Table 3.1), GF 137 N/m (fib
 # MC2010 eq. 5.1-9, 73 fcm^0.18 with fcm 33 MPa), fc 30 MPa (fc/ft 11.5).
+# knee_c, kneeo_c: the bilinear softening of the bonds (bond_coeff knee,
+# kneeopen; knee_c 0 = linear), set with --start, kept by the update rule
 DEFAULT_SOFT = dict(vp_c=3066.0, vs_c=2190.0, kt_c=0.403, cr_c=3.5, mu_c=0.3, kg_c=0.08,
-                    kgs_c=1.0, soft_c=1, crush_c=6.0, crs_c=0.23)
+                    kgs_c=1.0, soft_c=1, crush_c=6.0, crs_c=0.23, knee_c=0.0, kneeo_c=0.2)
 TARGET_SOFT = dict(E=30e9, nu=0.2, ft=2.6e6, fc=30e6, GF=137.0)
 # bands of issue 12: |value - target| <= tol, or a bound
 TOL = dict(E=3e9, nu=0.02, ft=0.2e6, GF=30.0)
