@@ -301,6 +301,9 @@ def main(argv: list[str] | None = None) -> int:
                    help="comma-separated case names (the reference is always run); default: "
                         "all but the slow extras of --list")
     p.add_argument("--list", action="store_true", help="list the cases and exit")
+    p.add_argument("--reference", default=REFERENCE,
+                   help=f"the case the errors are measured against (default {REFERENCE}; r025, "
+                        "half its cost, when the machine is busy: the two agree to 0.04 %% in fc)")
     p.add_argument("--repeat", type=int, default=1, help="runs per case; the best wall time counts")
     p.add_argument("--jobs", type=int, default=1,
                    help="cases run at once (>1 inflates wall times: CPU times stay the run's own)")
@@ -329,8 +332,10 @@ def main(argv: list[str] | None = None) -> int:
     unknown = [n for n in names if n not in BY_NAME]
     if unknown:
         p.error(f"unknown case(s) {unknown}; --list shows them")
-    if REFERENCE not in names:
-        names.insert(0, REFERENCE)
+    if args.reference not in BY_NAME:
+        p.error(f"--reference {args.reference}: unknown case; --list shows them")
+    if args.reference not in names:
+        names.insert(0, args.reference)
     if args.lmp:
         os.environ["MORTAR_LMP"] = str(Path(args.lmp).resolve())
     sys.path.insert(0, str(ROOT / "tools"))
@@ -343,10 +348,10 @@ def main(argv: list[str] | None = None) -> int:
         base = Path(args.workdir or tempfile.mkdtemp(prefix="tts_"))
         meta = dict(date=time.strftime("%Y-%m-%d %H:%M"), commit=git_rev(), ranks=args.np,
                     small=args.small, cores=os.cpu_count(), jobs=args.jobs, repeat=args.repeat,
-                    range=RANGE, budget_s=args.budget, material="inputs/materials/calibrated.r15.in",
+                    range=RANGE, budget_s=args.budget, reference=args.reference, material="inputs/materials/calibrated.r15.in",
                     load_start=loadavg())
         # the reference once: its wall time is not compared
-        jobs = [(BY_NAME[n], k) for n in names for k in range(1 if n == REFERENCE else args.repeat)]
+        jobs = [(BY_NAME[n], k) for n in names for k in range(1 if n == args.reference else args.repeat)]
 
         def one(job: tuple[Case, int]) -> dict[str, Any]:
             c, k = job
@@ -376,10 +381,10 @@ def main(argv: list[str] | None = None) -> int:
             best["wall_all_s"] = [r["wall_s"] for r in mine]
             runs.append(best)
         meta["load_end"] = loadavg()
-        rows = analyse(runs, throughput=args.throughput)
+        rows = analyse(runs, ref_name=args.reference, throughput=args.throughput)
         meta["throughput"] = round(args.throughput or typical_throughput(rows), 1)
         meta["throughput_best"] = round(max(r["steps"] / r["wall_s"] for r in rows), 1)
-    chosen = choose(rows, meta["budget_s"])
+    chosen = choose(rows, meta["budget_s"], ref_name=meta.get("reference", REFERENCE))
     res = dict(meta, rows=rows, chosen=chosen["name"] if chosen else None)
     text = markdown(res)
     print(text)
@@ -412,7 +417,8 @@ def write_doc(path: Path, res: dict[str, Any], table: str) -> None:
             f"{min(loads):.1f} to {max(loads):.1f} during the runs (per run in the table); wall "
             f"times best of the repeats ({reps or 'none'}; every wall time in the json, "
             f"`wall_all_s`), the others run once; throughput median {res.get('throughput'):.0f}, "
-            f"best {res.get('throughput_best', float('nan')):.0f} steps/s; table written "
+            f"best {res.get('throughput_best', float('nan')):.0f} steps/s; errors against "
+            f"{res.get('reference', REFERENCE)}; table written "
             f"{res.get('date')}, commit {res.get('commit')}.\n\n")
     a, b = doc.index(DOC_BEGIN) + len(DOC_BEGIN), doc.index(DOC_END)
     path.write_text(doc[:a] + "\n" + head + table + doc[b:])
