@@ -1,0 +1,139 @@
+#!/usr/bin/env python3
+"""The masonry walls' joints at interaction range 1.5, and the numbers
+docs/experiments.md quotes for a wall / wall_frame run.
+
+  joints   calibrate the joint factor kt_j of the walls' scenes at range 1.5
+           on the virtual couplet built at that range
+           (inputs/materials/virtual/data.couplet.r15: `cd tools && python3 -m
+           scenes build couplet --range 1.5 --name couplet.r15 -o
+           ../inputs/materials/virtual`): a direct tension test with the
+           table's factor (kt_j = kt_c), kt_j <- kt_c ft_j/ft_measured (the
+           peak of a line of brittle bonds is proportional to their
+           strength), a check run with the new factor, and the direct shear
+           tests at 0.2, 0.6, 1.0 MPa (tau = c + mu sigma).  Writes
+           inputs/materials/joints.r15.in (kt_j, included by the wall decks
+           for scenes of range 1.5) and the record
+           inputs/materials/calibration.joints.r15.json.
+  measure  from a run directory of inputs/wall or inputs/wall_frame (as
+           `python3 -m scenes experiments --only wall wall_frame` writes
+           them): breaks by type and mode, the diagonal families in each half
+           cycle (the measure of tests/lammps/test_experiments_wall.py), the
+           peak loads, and the order of joint sliding and diagonal cracking
+           (the times of the first and of the 5th shear failures of the end
+           bed joints against those of the first and 5th diagonal
+           stair-step joint breaks of the push).
+
+    /usr/bin/python3 tools/bench/wall_numbers.py joints
+    /usr/bin/python3 tools/bench/wall_numbers.py measure out/wall [--scene wall]
+"""
+import argparse
+import json
+import os
+import platform
+import re
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "tests" / "lammps"))
+sys.path.insert(0, str(ROOT / "tools"))
+import mortar_testlib as mt  # noqa: E402
+import test_experiments_wall as tw  # noqa: E402  (the test's measures, one copy)
+from calibrate import virtual as cv  # noqa: E402  (couplet deck runner, Mohr-Coulomb fit)
+
+MAT = ROOT / "inputs" / "materials"
+DATA = cv.VDIR / "data.couplet.r15"
+SINC = cv.VDIR / "couplet.r15.scene.in"
+SIGMAS = (0.2e6, 0.6e6, 1.0e6)
+
+
+def couplet(wd, mode, sigma=0.0, kt_j=None):
+    var = dict(data=DATA, sinc=SINC, mode=mode, sigma=sigma, joint=1)
+    if kt_j is not None:
+        var["kt_j"] = kt_j
+    cv.run_deck("in.couplet", wd, var)
+    m = cv.measure_couplet(cv.read_curve(Path(wd) / "curve.txt"))
+    recs = mt.parse_breaklog(Path(wd) / "breaks.log")
+    m["broken_joint"] = sum(1 for r in recs if int(r["type"]) == 2)
+    m["broken_concrete"] = sum(1 for r in recs if int(r["type"]) == 1)
+    return m
+
+
+def joints(args):
+    if not DATA.exists():
+        raise SystemExit(f"{DATA} missing: cd tools && python3 -m scenes build couplet --range 1.5 "
+                         "--name couplet.r15 -o ../inputs/materials/virtual")
+    wd = Path(tempfile.mkdtemp(prefix="wall_joints_"))
+    t0 = time.time()
+    kt_c = cv.calibrated_value("kt_c", MAT / "calibrated.r15.in")
+    ft_j = cv.table_value("ft_j")
+    first = couplet(wd / "tension_ktc", "tension")
+    kt_j = kt_c * ft_j / first["peak"]
+    check = couplet(wd / "tension_ktj", "tension", kt_j=kt_j)
+    shear = [dict(sigma=s, **couplet(wd / f"shear_{s:g}", "shear", s, kt_j=kt_j)) for s in SIGMAS]
+    c, mu = cv.mohr_coulomb(SIGMAS, [r["peak"] for r in shear])
+    rec = dict(kind="joints at range 1.5 (the wall scenes)", date=time.strftime("%Y-%m-%d"),
+               ranks=1, machine=dict(node=platform.node(), cpus=os.cpu_count()),
+               command="python3 tools/bench/wall_numbers.py joints", data=str(DATA.relative_to(ROOT)),
+               kt_c=kt_c, target=dict(ft_j=ft_j, fv_j=cv.table_value("fv_j"), mu_j=cv.table_value("mu_j")),
+               tension_with_kt_c=first, kt_j=kt_j, tension_with_kt_j=check,
+               shear_with_kt_j=shear, fit=dict(c=c, mu=mu), seconds=round(time.time() - t0, 1),
+               dir=str(wd))
+    (MAT / "calibration.joints.r15.json").write_text(json.dumps(rec, indent=1, default=float) + "\n")
+    (MAT / "joints.r15.in").write_text(
+        "# Joint factor of the masonry walls' scenes at interaction range 1.5 (written by\n"
+        "# tools/bench/wall_numbers.py joints; record calibration.joints.r15.json): the\n"
+        f"# couplet of the walls' grading at range 1.5 reached ft_j {first['peak'] / 1e6:.3f} MPa with\n"
+        f"# kt_j = kt_c = {kt_c:.4f}; with kt_j below {check['peak'] / 1e6:.3f} MPa (target {ft_j / 1e6:g}).\n"
+        "# Included by inputs/wall/in.wall and inputs/wall_frame/in.wall_frame when the\n"
+        "# scene include sets s_range 1.5 ('index': -var kt_j wins).\n"
+        f"variable kt_j  index {kt_j:.6g}\n")
+    print(f"kt_c {kt_c:.4f}: ft_j {first['peak'] / 1e6:.3f} MPa ({first['broken_joint']} joint bonds break)")
+    print(f"kt_j {kt_j:.4f}: ft_j {check['peak'] / 1e6:.3f} MPa (target {ft_j / 1e6:g}); "
+          f"shear fit c {c / 1e6:.3f} MPa, mu {mu:.3f} (targets {cv.table_value('fv_j') / 1e6:g}, "
+          f"{cv.table_value('mu_j'):g}); concrete bonds broken in shear: "
+          f"{[r['broken_concrete'] for r in shear]}")
+    print(f"wrote {MAT / 'joints.r15.in'}, {MAT / 'calibration.joints.r15.json'} ({rec['seconds']} s)")
+    return 0
+
+
+def measure(args):
+    d = Path(args.rundir)
+    scene = args.scene or ("wall_frame" if "wall_frame" in d.name else "wall")
+    r = tw.measures(d, scene)
+    print(f"{scene} ({d}): {r['breaks']} breaks: joints {r['joint']}, blocks {r['block']}, "
+          f"frame {r['frame']}; shear {r['shear']}; first break {1e3 * r['t_first'] :.2f} ms "
+          f"(precompression ends at {1e3 * r['tpre']:.2f} ms)")
+    print(f"load: max {r['Fmax'] / 1e3:.0f} kN/m, min {r['Fmin'] / 1e3:.0f} kN/m")
+    print(f"inside the wall, F > 0: '\\' {r['push'][0]} / '/' {r['push'][1]} "
+          f"(ratio {r['push'][0] / max(r['push'][1], 1):.2f});  F < 0: '/' {r['pull'][1]} / "
+          f"'\\' {r['pull'][0]} (ratio {r['pull'][1] / max(r['pull'][0], 1):.2f})")
+    s = r["sequence"]
+    print("push, ms after the precompression: end bed joints' shear failures 1st "
+          f"{s['slide'][0]}, 5th {s['slide'][1]} ({s['n_slide']} in the push); diagonal '\\' "
+          f"joint breaks 1st {s['diag'][0]}, 5th {s['diag'][1]} ({s['n_diag']} in the push)")
+    return 0
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    sub = p.add_subparsers(dest="cmd", required=True)
+    sub.add_parser("joints", help="calibrate kt_j on the range-1.5 couplet")
+    m = sub.add_parser("measure", help="numbers of a wall or wall_frame run directory")
+    m.add_argument("rundir")
+    m.add_argument("--scene", choices=["wall", "wall_frame"], default=None,
+                   help="default: wall_frame if the directory's name says so, else wall")
+    args = p.parse_args(argv)
+    if args.cmd == "measure":
+        if not (Path(args.rundir) / "breaks.log").exists():
+            p.error(f"{args.rundir}: no breaks.log: not a wall run directory")
+        return measure(args)
+    return joints(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
