@@ -1,5 +1,6 @@
 """The scene builder (tools/scenes) is deterministic and its packings are
 dense and overlap-free; the shipped data files are what it builds."""
+import re
 import sys
 
 import numpy as np
@@ -71,7 +72,13 @@ def test_shipped_files_statistics():
             st = builder.read_stats(mt.ROOT / "inputs" / deck / f"data.{stem}{suffix}")
             assert st["phi_packing"] > 0.83, (deck, suffix, st["phi_packing"])
             assert st["min_gap_over_d"] >= 0.0, (deck, suffix)
-            assert 4.0 < st["coordination"] < 5.5, (deck, suffix, st["coordination"])
+            # bonds between touching discs (range 1.1): 4-5.5 per disc; a scene
+            # built with --range 1.5 also bonds near non-touching neighbours
+            # (its include sets s_range; 6.0-6.2 measured): 5.5-7
+            inc = (mt.ROOT / "inputs" / deck / f"{stem}{suffix}.scene.in").read_text()
+            rng = re.search(r"variable s_range equal (\S+)", inc)
+            lo, hi = (5.5, 7.0) if rng and float(rng.group(1)) >= 1.5 else (4.0, 5.5)
+            assert lo < st["coordination"] < hi, (deck, suffix, st["coordination"])
             header, sections = mt.data_file_counts(
                 mt.ROOT / "inputs" / deck / f"data.{stem}{suffix}")
             assert header["atoms"] == st["atoms"] == len(sections["Atoms"])

@@ -80,19 +80,28 @@ def end_bed_joints(scene, v):
     return (0.0, v["H"] - v["hbk"]) if scene == "wall" else (0.0, v["H"])
 
 
-def sequence(b, t, scene, v, tpre, period, kth=5):
+# an end bed joint has slid when the discs above it have moved along it
+# by more than this relative to those below (load_disp.txt slip columns):
+# 2 % of the beam amplitude U0 = 0.96 mm, several times the elastic shear
+# across the two disc layers (tau/G x 2 dmax, a few micrometres)
+SLIP = 0.02e-3
+
+
+def sequence(b, t, scene, v, tpre, period, ld, kth=5):
     """Order of joint sliding and diagonal cracking in the push (tpre < t <
-    tpre + period/2), from the breakage log: the times (ms after tpre) of the
+    tpre + period/2): the time (ms after tpre) at which either end bed joint
+    has slid by SLIP (the slip columns of load_disp.txt), the times of the
     1st and kth shear failure of a bed-joint bond (joint bond, horizontal
-    crack segment) of the two end bed joints, and of the 1st and kth joint
-    break of the '\' family strictly between them (stair-stepped diagonal
-    cracks).  None where fewer breaks happened."""
+    crack segment) of the two end bed joints (breakage log), and of the 1st
+    and kth joint break of the '\\' family strictly between them
+    (stair-stepped diagonal cracks); the slips when the kth diagonal break
+    happens.  None where it did not happen."""
     ca = ec.crack_angle(b["angle"])
     push = (t > tpre) & (t < tpre + 0.5 * period)
     joint = b["type"] == 2
     y0, y1 = end_bed_joints(scene, v)
     at_end = (np.abs(b["y"] - y0) < 0.02) | (np.abs(b["y"] - y1) < 0.02)
-    slide = joint & push & at_end & ((ca < 15) | (ca > 165)) & (b["mode"] == 2)
+    shear_fail = joint & push & at_end & ((ca < 15) | (ca > 165)) & (b["mode"] == 2)
     diag = (joint & push & (b["y"] > y0 + 0.05) & (b["y"] < y1 - 0.05)
             & (ca > 105) & (ca < 165))
     if scene == "wall_frame":
@@ -101,8 +110,18 @@ def sequence(b, t, scene, v, tpre, period, kth=5):
     def times(mask):
         ts = np.sort(t[mask] - tpre) * 1e3
         return [round(float(ts[k]), 3) if len(ts) > k else None for k in (0, kth - 1)]
-    return dict(slide=times(slide), diag=times(diag), n_slide=int(slide.sum()),
-                n_diag=int(diag.sum()))
+    out = dict(shear_fail=times(shear_fail), diag=times(diag), n_shear_fail=int(shear_fail.sum()),
+               n_diag=int(diag.sum()), slide=None, slip_at_diag=None)
+    if ld.shape[1] >= 8:
+        tl = ld[:, 0]
+        inpush = (tl > tpre) & (tl < tpre + 0.5 * period)
+        slid = inpush & (np.maximum(np.abs(ld[:, 6]), np.abs(ld[:, 7])) > SLIP)
+        if slid.any():
+            out["slide"] = round(float(tl[np.argmax(slid)] - tpre) * 1e3, 3)
+        if out["diag"][1] is not None:
+            td = tpre + out["diag"][1] * 1e-3
+            out["slip_at_diag"] = [round(float(np.interp(td, tl, ld[:, k])) * 1e3, 4) for k in (6, 7)]
+    return out
 
 
 def measures(workdir, scene, small=None):
@@ -124,7 +143,7 @@ def measures(workdir, scene, small=None):
                 t_first=float(t.min()) if len(t) else float("nan"), tpre=tpre,
                 Fmax=float(ld[:, 1].max()), Fmin=float(ld[:, 1].min()),
                 push=families(b["angle"][w & (F > 0)]), pull=families(b["angle"][w & (F < 0)]),
-                sequence=sequence(b, t, scene, v, tpre, period))
+                sequence=sequence(b, t, scene, v, tpre, period, ld))
 
 
 def count_atoms(workdir):
@@ -161,14 +180,16 @@ def test_wall_frame_both_diagonal_families(run_frame):
 
 def check_diagonals_before_sliding(m):
     s = m["sequence"]
-    print(f"push: end bed joints' shear failures 1st/5th {s['slide']} ms, diagonal '\\' joint "
-          f"breaks 1st/5th {s['diag']} ms")
+    print(f"push: an end bed joint slid by {SLIP * 1e3:g} mm at {s['slide']} ms; diagonal '\\' "
+          f"joint breaks 1st/5th {s['diag']} ms; slips (base, top) then {s['slip_at_diag']} mm; "
+          f"end bed joints' shear failures 1st/5th {s['shear_fail']} ms")
     # the stair-stepped diagonal cracks start before the end bed joints
-    # slide: the 5th diagonal break comes before the first shear failure of
-    # a bed-joint bond in either end bed joint (a joint that slid first
-    # would put its shear failures ahead)
+    # slide: 5 diagonal joint breaks have happened before either end bed
+    # joint has slid by SLIP (a wall that slid first would have its slip
+    # ahead of its diagonal cracks, as the default wall of the brittle
+    # range-1.1 materials did)
     assert s["diag"][1] is not None, s
-    assert s["slide"][0] is None or s["diag"][1] < s["slide"][0], s
+    assert s["slide"] is None or s["diag"][1] < s["slide"], s
 
 
 def test_diagonal_cracks_before_joint_sliding(run):

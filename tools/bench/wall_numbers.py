@@ -10,7 +10,8 @@ docs/experiments.md quotes for a wall / wall_frame run.
            table's factor (kt_j = kt_c), kt_j <- kt_c ft_j/ft_measured (the
            peak of a line of brittle bonds is proportional to their
            strength), a check run with the new factor, and the direct shear
-           tests at 0.2, 0.6, 1.0 MPa (tau = c + mu sigma).  Writes
+           tests at 0.2, 0.6, 1.0 MPa (tau = c + mu sigma), and the blocks'
+           tensile strength (the joint bonds made concrete bonds).  Writes
            inputs/materials/joints.r15.in (kt_j, included by the wall decks
            for scenes of range 1.5) and the record
            inputs/materials/calibration.joints.r15.json.
@@ -19,9 +20,11 @@ docs/experiments.md quotes for a wall / wall_frame run.
            them): breaks by type and mode, the diagonal families in each half
            cycle (the measure of tests/lammps/test_experiments_wall.py), the
            peak loads, and the order of joint sliding and diagonal cracking
-           (the times of the first and of the 5th shear failures of the end
-           bed joints against those of the first and 5th diagonal
-           stair-step joint breaks of the push).
+           in the push: the time at which an end bed joint has slid by 0.02
+           mm (the slip columns of load_disp.txt), the times of the first
+           and 5th shear failures of the end bed joints' bonds and of the
+           first and 5th diagonal stair-step joint breaks, and the slips at
+           the 5th diagonal break.
 
     /usr/bin/python3 tools/bench/wall_numbers.py joints
     /usr/bin/python3 tools/bench/wall_numbers.py measure out/wall [--scene wall]
@@ -51,8 +54,8 @@ SINC = cv.VDIR / "couplet.r15.scene.in"
 SIGMAS = (0.2e6, 0.6e6, 1.0e6)
 
 
-def couplet(wd, mode, sigma=0.0, kt_j=None):
-    var = dict(data=DATA, sinc=SINC, mode=mode, sigma=sigma, joint=1)
+def couplet(wd, mode, sigma=0.0, kt_j=None, data=DATA):
+    var = dict(data=data, sinc=SINC, mode=mode, sigma=sigma, joint=1)
     if kt_j is not None:
         var["kt_j"] = kt_j
     cv.run_deck("in.couplet", wd, var)
@@ -61,6 +64,25 @@ def couplet(wd, mode, sigma=0.0, kt_j=None):
     m["broken_joint"] = sum(1 for r in recs if int(r["type"]) == 2)
     m["broken_concrete"] = sum(1 for r in recs if int(r["type"]) == 1)
     return m
+
+
+def block_data(wd):
+    """The couplet with its joint bonds made concrete bonds (type 2 -> 1 in
+    the Bonds section): the blocks' own strength with the concrete's full
+    law (softening, crushing), which in.couplet's -var joint 0 (coefficients
+    of the range-1.1 table on bond type 2) does not give at range 1.5."""
+    head, bonds = DATA.read_text().split("\nBonds\n", 1)
+    lines = []
+    for ln in bonds.splitlines():
+        f = ln.split()
+        if len(f) == 4 and f[1] == "2":
+            f[1] = "1"
+            ln = " ".join(f)
+        lines.append(ln)
+    path = Path(wd) / "data.couplet.r15.block"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(head + "\nBonds\n" + "\n".join(lines) + "\n")
+    return path
 
 
 def joints(args):
@@ -76,12 +98,14 @@ def joints(args):
     check = couplet(wd / "tension_ktj", "tension", kt_j=kt_j)
     shear = [dict(sigma=s, **couplet(wd / f"shear_{s:g}", "shear", s, kt_j=kt_j)) for s in SIGMAS]
     c, mu = cv.mohr_coulomb(SIGMAS, [r["peak"] for r in shear])
+    block = couplet(wd / "tension_block", "tension", data=block_data(wd / "block"))
     rec = dict(kind="joints at range 1.5 (the wall scenes)", date=time.strftime("%Y-%m-%d"),
                ranks=1, machine=dict(node=platform.node(), cpus=os.cpu_count()),
                command="python3 tools/bench/wall_numbers.py joints", data=str(DATA.relative_to(ROOT)),
                kt_c=kt_c, target=dict(ft_j=ft_j, fv_j=cv.table_value("fv_j"), mu_j=cv.table_value("mu_j")),
                tension_with_kt_c=first, kt_j=kt_j, tension_with_kt_j=check,
-               shear_with_kt_j=shear, fit=dict(c=c, mu=mu), seconds=round(time.time() - t0, 1),
+               shear_with_kt_j=shear, fit=dict(c=c, mu=mu), tension_block=block,
+               ratio=check["peak"] / block["peak"], seconds=round(time.time() - t0, 1),
                dir=str(wd))
     (MAT / "calibration.joints.r15.json").write_text(json.dumps(rec, indent=1, default=float) + "\n")
     (MAT / "joints.r15.in").write_text(
@@ -97,6 +121,9 @@ def joints(args):
           f"shear fit c {c / 1e6:.3f} MPa, mu {mu:.3f} (targets {cv.table_value('fv_j') / 1e6:g}, "
           f"{cv.table_value('mu_j'):g}); concrete bonds broken in shear: "
           f"{[r['broken_concrete'] for r in shear]}")
+    print(f"blocks (joint bonds made concrete): ft {block['peak'] / 1e6:.3f} MPa "
+          f"({block['broken_concrete']} concrete bonds break); joint / blocks "
+          f"{check['peak'] / block['peak']:.3f}")
     print(f"wrote {MAT / 'joints.r15.in'}, {MAT / 'calibration.joints.r15.json'} ({rec['seconds']} s)")
     return 0
 
@@ -113,9 +140,11 @@ def measure(args):
           f"(ratio {r['push'][0] / max(r['push'][1], 1):.2f});  F < 0: '/' {r['pull'][1]} / "
           f"'\\' {r['pull'][0]} (ratio {r['pull'][1] / max(r['pull'][0], 1):.2f})")
     s = r["sequence"]
-    print("push, ms after the precompression: end bed joints' shear failures 1st "
-          f"{s['slide'][0]}, 5th {s['slide'][1]} ({s['n_slide']} in the push); diagonal '\\' "
-          f"joint breaks 1st {s['diag'][0]}, 5th {s['diag'][1]} ({s['n_diag']} in the push)")
+    print(f"push, ms after the precompression: an end bed joint slid by {tw.SLIP * 1e3:g} mm at "
+          f"{s['slide']}; end bed joints' shear failures 1st {s['shear_fail'][0]}, 5th "
+          f"{s['shear_fail'][1]} ({s['n_shear_fail']} in the push); diagonal '\\' joint breaks "
+          f"1st {s['diag'][0]}, 5th {s['diag'][1]} ({s['n_diag']} in the push); slips (base, top) "
+          f"at the 5th diagonal break {s['slip_at_diag']} mm")
     return 0
 
 
