@@ -10,8 +10,14 @@ for the crack segment between its two discs (perpendicular to the bond):
   * while F > 0 (beam pushed to +x) the segments of the diagonal family
     running down to the right ('\\', 105-165 deg) outnumber the other
     diagonal family ('/', 15-75 deg); while F < 0 the reverse holds;
-  * both phases break a substantial number of bonds: both families exist.
-Deterministic: shipped data file, 1 rank.
+  * both phases break a substantial number of bonds: both families exist;
+  * the same for the wall inside its frame (inputs/wall_frame, seed Fig. 5);
+  * the diagonal cracks come before the end bed joints slide: 5 diagonal
+    joint breaks happen in the push before either end bed joint has slid by
+    0.02 mm (the deck's slip columns of load_disp.txt).
+Deterministic: shipped data files (interaction range 1.5: the range-1.5
+concrete and the joint factor of inputs/materials/joints.r15.in), 1 rank.
+The measures are also those of tools/bench/wall_numbers.py (docs).
 """
 import re
 from pathlib import Path
