@@ -143,7 +143,71 @@ def measure(args):
           f"{s['shear_fail'][1]} ({s['n_shear_fail']} in the push); diagonal '\\' joint breaks "
           f"1st {s['diag'][0]}, 5th {s['diag'][1]} ({s['n_diag']} in the push); slips (base, top) "
           f"at the 5th diagonal break {s['slip_at_diag']} mm")
+    details(d, scene, r, args.at)
     return 0
+
+
+def details(d, scene, r, at_ms):
+    """The docs' finer numbers: load and displacement at the first break;
+    at the given times after the precompression, the breaks of the two end
+    bed joints (of their joint bonds at the start) and the diagonal joint
+    breaks so far; the joint slips at the push's amplitude and their
+    largest values in the push; for wall_frame where the frame broke."""
+    import numpy as np
+    import experiments_common as ec
+    small = ec.scene_vars(scene, small=True)["natoms"] == tw.count_atoms(d)
+    v = ec.scene_vars(scene, small=small)
+    b, t, F = tw.phases(d)
+    _, period, tpre = tw.load_times(d)
+    ld = mt.table(d / "load_disp.txt")
+    t1 = r["t_first"]
+    print(f"first break: F {np.interp(t1, ld[:, 0], ld[:, 1]) / 1e3:.0f} kN/m, "
+          f"ux {np.interp(t1, ld[:, 0], ld[:, 2]) * 1e3:.3f} mm")
+    y0, y1 = tw.end_bed_joints(scene, v)
+    ca = ec.crack_angle(b["angle"])
+    joint = b["type"] == 2
+    ends = [joint & (np.abs(b["y"] - y) < 0.02) for y in (y0, y1)]
+    diag = joint & (b["y"] > y0 + 0.05) & (b["y"] < y1 - 0.05) & (ca > 105) & (ca < 165)
+    if scene == "wall_frame":
+        diag &= (b["x"] > 0.0) & (b["x"] < v["W"])
+    nb = end_joint_bonds(d, (y0, y1))
+    for ms in at_ms:
+        tt = tpre + ms * 1e-3
+        m = t <= tt
+        print(f"{ms:g} ms after the precompression (F {np.interp(tt, ld[:, 0], ld[:, 1]) / 1e3:.0f} "
+              f"kN/m, ux {np.interp(tt, ld[:, 0], ld[:, 2]) * 1e3:.3f} mm): bed joint y = {y0:g}: "
+              f"{int(np.sum(ends[0] & m))} of {nb[0]} bonds broken ({int(np.sum(ends[0] & m & (b['mode'] == 2)))} "
+              f"in shear), y = {y1:g}: {int(np.sum(ends[1] & m))} of {nb[1]} "
+              f"({int(np.sum(ends[1] & m & (b['mode'] == 2)))} in shear); diagonal '\\' joint breaks "
+              f"{int(np.sum(diag & m))}")
+    if ld.shape[1] >= 8:
+        push = (ld[:, 0] > tpre) & (ld[:, 0] < tpre + 0.5 * period)
+        i = int(np.argmax(np.where(push, ld[:, 2], -np.inf)))
+        print(f"slips at the push's amplitude (ux {ld[i, 2] * 1e3:.3f} mm): base {ld[i, 6] * 1e3:.3f} mm, "
+              f"top {ld[i, 7] * 1e3:.3f} mm; largest in the push: {np.abs(ld[push, 6]).max() * 1e3:.3f}, "
+              f"{np.abs(ld[push, 7]).max() * 1e3:.3f} mm")
+    if scene == "wall_frame":
+        f = b["type"] == 3
+        col = f & ((b["x"] < 0.0) | (b["x"] > v["W"]))
+        print(f"frame breaks {int(f.sum())}: columns {int(col.sum())} (within 0.15 m of the base "
+              f"{int(np.sum(col & (b['y'] < 0.15)))}, in the top 0.15 m below the beam "
+              f"{int(np.sum(col & (b['y'] > v['H'] - 0.15)))}), beam {int(np.sum(f & (b['y'] > v['H'])) - np.sum(col & (b['y'] > v['H'])))}")
+
+
+def end_joint_bonds(d, heights):
+    """Joint bonds (type 2) of start.data whose midpoints lie within 0.02 m
+    of each height."""
+    txt = (d / "start.data").read_text()
+    atoms = txt.split("\nAtoms")[1].split("\nVelocities")[0].strip().splitlines()[1:]
+    y = {int(f[0]): float(f[3]) for f in (ln.split() for ln in atoms) if len(f) > 3}
+    counts = [0] * len(heights)
+    for ln in txt.split("\nBonds")[1].strip().splitlines():
+        f = ln.split()
+        if len(f) == 4 and f[1] == "2":
+            ym = 0.5 * (y[int(f[2])] + y[int(f[3])])
+            for k, h in enumerate(heights):
+                counts[k] += abs(ym - h) < 0.02
+    return counts
 
 
 def main(argv=None) -> int:
@@ -154,6 +218,8 @@ def main(argv=None) -> int:
     m.add_argument("rundir")
     m.add_argument("--scene", choices=["wall", "wall_frame"], default=None,
                    help="default: wall_frame if the directory's name says so, else wall")
+    m.add_argument("--at", type=float, nargs="*", default=[4.0, 6.0], metavar="MS",
+                   help="times after the precompression (ms) for the break counts (default 4 6)")
     args = p.parse_args(argv)
     if args.cmd == "measure":
         if not (Path(args.rundir) / "breaks.log").exists():
