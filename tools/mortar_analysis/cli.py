@@ -7,11 +7,11 @@ from typing import Sequence
 
 from .errors import AnalysisError
 
-SUBCOMMANDS = ("figures", "cracks", "fragments", "curve", "material", "movie", "summary")
+SUBCOMMANDS = ("figures", "cracks", "fragments", "curve", "material", "movie", "summary", "steel")
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from .commands import common, cracks, curve, figures, fragments, material, movie, summary
+    from .commands import common, cracks, curve, figures, fragments, material, movie, steel, summary
     parser = argparse.ArgumentParser(
         prog="python3 -m mortar_analysis",
         description="Analysis of runs of the LAMMPS mortar extension: stage figures, crack "
@@ -19,7 +19,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="SUBCOMMAND")
     sub.required = True
     parents = [common.input_parser()]
-    for mod in (figures, cracks, fragments, curve, material, movie, summary):
+    for mod in (figures, cracks, fragments, curve, material, movie, summary, steel):
         mod.add_parser(sub, parents)
     return parser
 
