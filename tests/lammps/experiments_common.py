@@ -156,3 +156,62 @@ def rc_wall_measures(workdir, name):
                 right=int(np.sum(c & (b["x"] > xb + 1.5 * db))),
                 steel=int(np.sum(b["type"] == 4)), interface=int(np.sum(b["type"] == 5)),
                 band=float(ratio), band_extent=extent)
+
+
+def steel_yield(workdir, step=None):
+    """The steel bonds (type 4) of a scene-deck run at its last bond dump (or
+    `step`): mortar_analysis.steel's summary dict (steel_bonds, yielded =
+    with plastic elongation, max_plastic_strain, ruptured = steel breaks in
+    the breakage log up to that step).  Needs the bond dump with the history
+    columns f_m_bonds[8..11] (the RC decks write them)."""
+    from mortar_analysis.run import Run, RunFiles
+    from mortar_analysis.steel import steel_state
+
+    workdir = Path(workdir)
+    run = Run(RunFiles(data=str(workdir / "start.data"), bonds=dump_files(workdir, "bonds"),
+                       breaks=[str(workdir / "breaks.log")], warn=False))
+    steps = run.bond_dump.index.steps
+    return steel_state(run, int(steps[-1]) if step is None else step).summary()
+
+
+def rc_wall_sides_near_bar(b, c, v, reach=0.1):
+    """Concrete breaks c next to the seed's mid-width bar: (left, right)
+    counts of those between 1.5 db and reach x W from the bar's axis on
+    either side (the crack that jumps the bar, seed Fig. 6)."""
+    xb, db, W = v["xbar"], v["db"], v["W"]
+    d = b["x"] - xb
+    left = int(np.sum(c & (d < -1.5 * db) & (d > -reach * W)))
+    right = int(np.sum(c & (d > 1.5 * db) & (d < reach * W)))
+    return left, right
+
+
+def damage_onset(workdir, bond_type=1):
+    """Where and when the bonds of one type start to soften: for every bond
+    that has softened by the end (history column n1 > 0 in a bond dump,
+    f_m_bonds[8]: the largest opening, kept once it passes the elastic
+    limit, docs/bond_mortar.md) or broken, the first bond-dump step at which
+    it had, or its break step if earlier; dict of arrays step, x, y (bond
+    midpoint at that dump / at the break).  The resolution is the dump
+    interval; breaks are exact."""
+    rec = {}
+    for path in dump_files(workdir, "bonds"):
+        lines = Path(path).read_text().splitlines()
+        step = int(lines[1])
+        cols = lines[8].split()[2:]
+        if len(cols) < 8:
+            raise ValueError(f"{path}: no history column f_m_bonds[8] (n1)")
+        a = np.loadtxt(lines[9:], ndmin=2) if len(lines) > 9 else np.zeros((0, len(cols)))
+        sel = (a[:, 6] == bond_type) & (a[:, 7] > 0) if len(a) else np.zeros(0, bool)
+        for i, j, x, y in a[sel][:, :4]:
+            key = (int(min(i, j)), int(max(i, j)))
+            if key not in rec:
+                rec[key] = (step, x, y)
+    for r in mt.parse_breaklog(Path(workdir) / "breaks.log"):
+        if r["type"] != bond_type:
+            continue
+        key = (min(r["id1"], r["id2"]), max(r["id1"], r["id2"]))
+        if key not in rec or r["step"] < rec[key][0]:
+            rec[key] = (r["step"], r["x"], r["y"])
+    v = np.array(list(rec.values())) if rec else np.zeros((0, 3))
+    order = np.argsort(v[:, 0], kind="stable")
+    return dict(step=v[order, 0].astype(int), x=v[order, 1], y=v[order, 2])
