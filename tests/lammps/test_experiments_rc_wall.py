@@ -1,24 +1,39 @@
 """Reinforced concrete walls under a reversed horizontal load, seed Figs. 6
 and 7: inputs/rc_wall and inputs/rc_wall_short, small versions (coarse
-discs, period 0.05 s, displacement-controlled cycle).
+discs, range-1.5 packing with the calibrated concrete of calibrated.r15.in,
+B500B bars, the MC2010 bond-slip interface; period 0.05 s, one
+displacement-controlled cycle of 0.5 % drift).
 
-rc_wall (bar over the full height, seed Fig. 6: the crack is not continuous,
-it jumps the bar):
-  * the bar region stays nearly intact: no steel bond breaks and at most a
-    quarter of the steel-concrete interface bonds (the bar is ~10x stronger
-    than the concrete around it, and the interface 2x);
-  * cracks appear on both sides of the bar: each side (beyond 1.5 bar
-    diameters) holds at least 30 % of the broken concrete bonds (a crack
-    stopped by the bar on one side would leave the other side nearly intact);
-    an expected failure (strict) since the MC2010 interface, see the marker.
-rc_wall_short (bar up to mid-height, seed Fig. 7: an additional horizontal
-crack at about the top of the bar):
-  * a band of broken bonds near the bar top: the band from 0.05 H below to
-    0.2 H above the bar top (a quarter of the height) holds at least 1.25
-    times its height share of the broken concrete bonds, and its breaks span
-    at least a quarter of the wall width (a band, not a point);
-  * in the full-height wall the same band is not singled out (the contrast
-    shows that the bar end causes it).
+The walls have the seed's bar at mid-width and two flexural bars near the
+edges (docs/experiments.md: the seed's single bar sits near the neutral
+axis of the cantilever and never yields; a shear wall has its tension
+reinforcement at its ends).  Each bar strip holds as_s = 1.5e-3 m^2 of
+steel per m of thickness (the decks' default).
+
+rc_wall (bars over the full height, seed Fig. 6: the crack is not
+continuous, it jumps the bar):
+  * the bars yield and none ruptures: steel bonds with a plastic elongation
+    (bond dump history n1 > 0) at the end, no steel bond in the breakage
+    log; the interface does not break either;
+  * the crack jumps the mid-width bar: of the broken concrete bonds between
+    1.5 db and 0.1 W from the bar's axis, each side holds at least 25 %
+    (isotropic: 50 %; a crack stopped by the bar would leave one side
+    nearly intact), with the bar intact.  Measured 61 left, 45 right.
+    (Before the edge bars the test asked each half of the wall for 30 % of
+    all its breaks; with the edge bars the flexural cracks at the two edges
+    dominate those halves, and the push, which comes first, cracks the left
+    one more: 63 % / 31 %; the seed's statement is about the bar.)
+rc_wall_short (the mid-width bar up to mid-height, seed Fig. 7: an
+additional horizontal crack at about the top of the bar):
+  * the bars yield, none ruptures;
+  * a band of broken bonds at the bar top: the band from 0.05 H below to
+    0.2 H above the bar top (a quarter of the height) holds at least 1.15
+    times its height share of the broken concrete bonds (uniform: 1.0),
+    its breaks span at least a quarter of the wall width (a band, not a
+    point), and the same band of the full-height wall holds at most 1/1.3 of
+    that (the contrast shows that the bar end causes it).  Measured: 1.32,
+    0.96 m, full-height wall 0.82 (the short wall's cracks spread more at
+    0.5 % drift than at the 0.12 % before the edge bars, 1.74 then).
 Deterministic: shipped data files, 1 rank.
 """
 
@@ -46,49 +61,48 @@ def band_share(b, c, v, ytop):
     return ec.rc_wall_band_share(b, c, v, ytop)
 
 
-def test_rc_wall_bar_intact(runs):
-    b, c, v = concrete_breaks(runs["rc_wall"], "rc_wall")
-    steel = np.sum(b["type"] == 4)
-    iface = np.sum(b["type"] == 5)
+def check_bars_yield_none_ruptures(run, name):
+    b, c, v = concrete_breaks(run, name)
+    steel = ec.steel_yield(run.dir)
+    stats = read_stats(ec.INPUTS / name / f"data.{name}.small")   # builder statistics line
+    iface = int(np.sum(b["type"] == 5))
+    print(f"{name}: {steel['yielded']} of {steel['steel_bonds']} steel bonds yielded (largest "
+          f"plastic strain {steel['max_plastic_strain']:.2e}), {steel['ruptured']} ruptured; "
+          f"{c.sum()} concrete breaks, {iface} interface breaks; bonds with inelastic history "
+          f"(f_m[8]) {run.last('f_m[8]'):.0f}")
     assert c.sum() >= 50, c.sum()
-    assert steel == 0
-    stats = read_stats(ec.INPUTS / "rc_wall" / "data.rc_wall.small")   # builder statistics line
+    assert steel["yielded"] > 0
+    assert steel["ruptured"] == 0 and np.sum(b["type"] == 4) == 0
     assert iface <= 0.25 * stats["bonds_type5"], (iface, stats["bonds_type5"])
-    xb, db = v["xbar"], v["db"]
-    left = np.sum(c & (b["x"] < xb - 1.5 * db))
-    right = np.sum(c & (b["x"] > xb + 1.5 * db))
-    print(f"rc_wall: {c.sum()} concrete breaks, left {left}, right {right}, interface {iface}; "
-          f"bonds with inelastic history (f_m[8]) {runs['rc_wall'].last('f_m[8]'):.0f} of "
-          f"{stats['bonds_type4']} steel + {stats['bonds_type5']} interface bonds")
-    # the MC2010 interface is nonlinear from zero slip: its bonds that slid
-    # have history; no more bonds than steel + interface ones can have it
-    assert runs["rc_wall"].last("f_m[8]") <= stats["bonds_type4"] + stats["bonds_type5"]
+    # f_m[8] counts every bond with inelastic history (softened or crushed
+    # concrete, yielded steel, slipped interface): no more than the bonds
+    assert run.last("f_m[8]") <= stats["bonds"]
+    return b, c, v
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "with the MC2010 bond-slip interface (materials.in, issue 12 part 2) the small rc_wall "
-    "cracks mostly on one side of the bar (left 21, right 41 of 87 concrete breaks; left 51, "
-    "right 31 of 98 with the strip's own bond surface psurf_s 2, which loses the rc_wall_short "
-    "band instead): docs/materials.md, 'The RC walls with the new steel and interface'"))
-def test_rc_wall_cracks_both_sides(runs):
+def test_rc_wall_bars_yield_none_ruptures(runs):
+    check_bars_yield_none_ruptures(runs["rc_wall"], "rc_wall")
+
+
+def test_rc_wall_crack_jumps_the_bar(runs):
     b, c, v = concrete_breaks(runs["rc_wall"], "rc_wall")
-    xb, db = v["xbar"], v["db"]
-    left = np.sum(c & (b["x"] < xb - 1.5 * db))
-    right = np.sum(c & (b["x"] > xb + 1.5 * db))
-    assert left >= 0.3 * c.sum() and right >= 0.3 * c.sum(), (left, right, c.sum())
+    left, right = ec.rc_wall_sides_near_bar(b, c, v, reach=0.1)
+    near = left + right
+    print(f"rc_wall: within 0.1 W of the mid-width bar {left} breaks left, {right} right")
+    assert np.sum(b["type"] == 4) == 0                  # the bar bridges the crack
+    assert left >= 10 and right >= 10, (left, right)
+    assert left >= 0.25 * near and right >= 0.25 * near, (left, right)
 
 
 def test_rc_wall_short_band_at_bar_top(runs):
-    b, c, v = concrete_breaks(runs["rc_wall_short"], "rc_wall_short")
-    assert np.sum(b["type"] == 4) == 0
-    assert c.sum() >= 50, c.sum()
+    b, c, v = check_bars_yield_none_ruptures(runs["rc_wall_short"], "rc_wall_short")
     ratio, extent = band_share(b, c, v, v["ybar1"])
     print(f"rc_wall_short: band at the bar top holds {ratio:.2f} x its height share, "
           f"x-extent {extent:.3f} m")
-    assert ratio >= 1.25, ratio
+    assert ratio >= 1.15, ratio
     assert extent >= 0.25 * v["W"], extent
     # contrast: the same band of the full-height wall
     b2, c2, v2 = concrete_breaks(runs["rc_wall"], "rc_wall")
     ratio2, _ = band_share(b2, c2, v2, v["ybar1"])
     print(f"rc_wall: the same band holds {ratio2:.2f} x its height share")
-    assert ratio2 < ratio
+    assert ratio2 * 1.3 <= ratio, (ratio2, ratio)

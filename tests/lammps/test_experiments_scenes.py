@@ -64,15 +64,26 @@ def test_dense_no_overlap_and_grading():
 
 
 def test_shipped_files_statistics():
-    for deck, stem in (("compression", "specimen"), ("wall", "wall"), ("rc_wall", "rc_wall"),
+    for deck, stem in (("compression", "specimen"), ("compression", "specimen.r15"),
+                       ("wall", "wall"), ("rc_wall", "rc_wall"),
                        ("rc_wall_short", "rc_wall_short"), ("frame", "frame"),
                        ("wall_frame", "wall_frame")):
         for suffix in ("", ".small"):
-            st = builder.read_stats(mt.ROOT / "inputs" / deck / f"data.{stem}{suffix}")
-            assert st["phi_packing"] > 0.83, (deck, suffix, st["phi_packing"])
-            assert st["min_gap_over_d"] >= 0.0, (deck, suffix)
-            assert 4.0 < st["coordination"] < 5.5, (deck, suffix, st["coordination"])
-            header, sections = mt.data_file_counts(
-                mt.ROOT / "inputs" / deck / f"data.{stem}{suffix}")
+            name = f"data.{stem}{suffix}" if not stem.endswith(".r15") else \
+                f"data.{stem[:-4]}{suffix}.r15"
+            st = builder.read_stats(mt.ROOT / "inputs" / deck / name)
+            # the RC walls have three bars (straight chains of touching discs
+            # pinned during the packing): the discs jam looser along them
+            # (the wall effect), and the packings stop at 0.820-0.822 (one
+            # bar: 0.836-0.840)
+            bars = st.get("atoms_type5", 0) > 0
+            assert st["phi_packing"] > (0.815 if bars else 0.83), (deck, name, st["phi_packing"])
+            assert st["min_gap_over_d"] >= 0.0, (deck, name)
+            # bonds per disc: range 1.1 (tol 0.1) 4-5.5; range 1.5 (tol 0.5,
+            # bonds to the second neighbours too) 5.3-6.5 (measured 5.37 in
+            # the small frame's narrow columns, 5.8-6.1 elsewhere)
+            lo, hi = (4.0, 5.5) if st["tol"] < 0.2 else (5.3, 6.5)
+            assert lo < st["coordination"] < hi, (deck, name, st["coordination"])
+            header, sections = mt.data_file_counts(mt.ROOT / "inputs" / deck / name)
             assert header["atoms"] == st["atoms"] == len(sections["Atoms"])
             assert header["bonds"] == st["bonds"] == len(sections["Bonds"])

@@ -14,6 +14,8 @@ with tools/mortar_analysis (issue 4) from those outputs:
   docs/figures/<deck>_forces.png   normal-force distribution (rc_wall, rc_wall_short;
                                    seed Fig. 6b)
   docs/figures/<deck>_curve.png    load-displacement (stress-strain for compression)
+  docs/figures/<deck>_steel.png    the bars coloured by plastic strain at the end (rc_wall,
+                                   rc_wall_short; counts in out/<deck>/steel.json)
 """
 from __future__ import annotations
 
@@ -41,6 +43,7 @@ def deck_vars(deck, small):
     v = {"small": 1 if small else 0, "sdir": str(ROOT / "inputs" / deck)}
     if deck == "compression":
         v["packing"] = "random"
+        v["range"] = 1.5                          # the calibrated concrete (calibrated.r15.in)
         v["tfall"] = 0.01 if small else 0.02      # let the separated pieces fall a little
     return v
 
@@ -113,6 +116,8 @@ def analysis(args, out, cwd=None):
 def figures(deck, small, out, figdir):
     figdir.mkdir(parents=True, exist_ok=True)
     stem = {"compression": "specimen"}.get(deck, deck) + (".small" if small else "")
+    if deck == "compression":
+        stem += ".r15"
     data = ROOT / "inputs" / deck / f"data.{stem}"
     tag = deck + ("_small" if small else "")
     steps = _pick(_steps(out), out)
@@ -128,6 +133,10 @@ def figures(deck, small, out, figdir):
         # bonds carry ~10x more and would wash out the concrete)
         analysis(["figures"] + common + ["--stages", st, "--kinds", "forces", "--fmax", "1.5e5",
                                          "-o", str(figdir / f"{tag}_forces.png")], out)
+        # the bars coloured by plastic strain at the end; counts to steel.json
+        analysis(["steel", "--data", "start.data", "--bonds", "bonds.*.dump", "--breaks",
+                  "breaks.log", "--json", "steel.json", "-o", str(figdir / f"{tag}_steel.png")],
+                 out)
     if deck == "compression":
         analysis(["curve", "--table", "stress_strain.txt", "--x", "strain", "--y", "stress_MPa",
                   "--xscale", "1e3", "--xlabel", "nominal strain (1e-3)",

@@ -99,10 +99,10 @@ DEFAULTS = {
     "wall_frame": dict(W=1.0, H=0.8, lb=0.25, hbk=0.10, hbase=0.10, ext=0.10, wc=0.12,
                        hb=0.12, psd="fuller:15e-3,30e-3", psd_small="fuller:20e-3,40e-3"),
     "rc_wall": dict(W=1.0, H=0.8, hbase=0.10, ext=0.10, hbeam=0.10, db=0.02, xb=0.5,
-                    anchor=0.07, top=1.0, psd="fuller:15e-3,30e-3",
+                    anchor=0.07, top=1.0, edge=0.05, etop=1.0, psd="fuller:15e-3,30e-3",
                     psd_small="fuller:20e-3,40e-3", db_small=0.025),
     "rc_wall_short": dict(W=1.0, H=0.8, hbase=0.10, ext=0.10, hbeam=0.10, db=0.02, xb=0.5,
-                          anchor=0.07, top=0.5, psd="fuller:15e-3,30e-3",
+                          anchor=0.07, top=0.5, edge=0.05, etop=1.0, psd="fuller:15e-3,30e-3",
                           psd_small="fuller:20e-3,40e-3", db_small=0.025),
     # virtual test of the masonry joints (tools/calibrate joints): two
     # blocks W x hbk, one bed joint between them, glued to a fixed base
@@ -216,15 +216,29 @@ def scene_def(name, small=False, overrides=None):
                               "joined by one bed joint (type 2) at y = hbk, glued (type 6) "
                               "to a fixed base (type 2 atoms) and a loading platen (type 3)")
     if name in ("rc_wall", "rc_wall_short"):
-        W, H, hbase, ext, hbeam, db, xb, anchor, top = (
-            p[k] for k in ("W", "H", "hbase", "ext", "hbeam", "db", "xb", "anchor", "top"))
+        # the seed's bar at x = xb W (figs. 6, 7) and, with edge > 0, two
+        # flexural bars with their centres edge (m) from the faces, as a
+        # shear wall has at its ends (the mid-width bar sits near the
+        # neutral axis of the cantilever and is hardly strained).  Each bar
+        # runs from the base anchorage up to top x H (the seed's bar) or
+        # etop x H (the edge bars); a full height (>= 1) goes into the beam
+        # by the anchorage length
+        W, H, hbase, ext, hbeam, db, xb, anchor, top, edge, etop = (
+            p[k] for k in ("W", "H", "hbase", "ext", "hbeam", "db", "xb", "anchor", "top",
+                           "edge", "etop"))
         xbar = xb * W
+        if edge > 0 and not (db < edge < xbar - db):
+            raise ValueError(f"edge bars at {edge} m: must lie between db and the middle bar")
         y0 = -anchor
-        # full height: into the beam by the anchorage length too
-        y1 = H + min(anchor, 0.7 * hbeam) if top >= 1.0 else top * H
-        nb = int(math.floor((y1 - y0) / db))
-        ys = y0 + db * (0.5 + np.arange(nb))
-        pinned = np.column_stack([np.full(nb, xbar), ys, np.full(nb, 0.5 * db * (1 - 1e-9))])
+
+        def chain(xk, frac):
+            y1 = H + min(anchor, 0.7 * hbeam) if frac >= 1.0 else frac * H
+            nb = int(math.floor((y1 - y0) / db))
+            ys = y0 + db * (0.5 + np.arange(nb))
+            return np.column_stack([np.full(nb, xk), ys, np.full(nb, 0.5 * db * (1 - 1e-9))])
+        bars = [chain(xbar, top)] + ([chain(edge, etop), chain(W - edge, etop)] if edge > 0 else [])
+        pinned = np.vstack(bars)
+        nb = len(bars[0])
         regions = [Rect("base", -ext, W + ext, -hbase, 0, b),
                    Rect("wall", 0, W, 0, H, c),
                    Rect("beam", 0, W, H, H + hbeam, ld)]
@@ -232,13 +246,16 @@ def scene_def(name, small=False, overrides=None):
                           (c, ld): BT["glue"], (ld, ld): BT["glue"],
                           (st, st): BT["steel"], (st, c): BT["steelcon"],
                           (st, b): BT["steel"], (st, ld): BT["steel"]})
+        v = dict(W=W, H=H, hbase=hbase, hbeam=hbeam, db=db, xbar=xbar,
+                 ybar0=y0, ybar1=y0 + nb * db, nbars=len(bars))
+        if edge > 0:
+            v.update(xedge1=edge, xedge2=W - edge, yedge1=y0 + len(bars[1]) * db)
         return SceneDef(name, regions, (-ext, W + ext, -hbase, H + hbeam), p["psd"], rule,
-                        pinned=pinned,
-                        vars=dict(W=W, H=H, hbase=hbase, hbeam=hbeam, db=db, xbar=xbar,
-                                  ybar0=y0, ybar1=y0 + nb * db),
-                        notes="reinforced concrete wall: a chain of steel discs (type 5, steel "
-                              "bonds type 4, interface bonds type 5) at x = xbar from the base "
-                              "anchorage up to ybar1; loading beam glued on top")
+                        pinned=pinned, vars=v,
+                        notes="reinforced concrete wall: chains of steel discs (type 5, steel "
+                              "bonds type 4, interface bonds type 5) at x = xbar"
+                              + (" and at xedge1, xedge2 (flexural bars)" if edge > 0 else "")
+                              + " from the base anchorage up to ybar1; loading beam glued on top")
     raise KeyError(name)
 
 

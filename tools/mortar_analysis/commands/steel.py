@@ -37,7 +37,7 @@ def draw_steel(run, state, out: Path, dpi: int = 150, title: str | None = None) 
     ax.add_collection(LineCollection(seg[~steel], colors="0.75", linewidths=0.4))
     # steel bonds in the order of the state (same frame, same selection)
     vmax = max(float(state.strain.max()), 1e-6) if len(state.strain) else 1e-6
-    lc = LineCollection(seg[steel], cmap="plasma_r", linewidths=3.0)
+    lc = LineCollection(seg[steel], cmap="viridis", linewidths=2.5)
     lc.set_array(np.clip(steel_strain_in_frame_order(run, state, bonds), 0, None) * 1e3)
     lc.set_clim(0, vmax * 1e3)
     ax.add_collection(lc)
