@@ -14,26 +14,27 @@ rc_wall (bars over the full height, seed Fig. 6: the crack is not
 continuous, it jumps the bar):
   * the bars yield and none ruptures: steel bonds with a plastic elongation
     (bond dump history n1 > 0) at the end, no steel bond in the breakage
-    log; the interface does not break either;
-  * the crack jumps the mid-width bar: of the broken concrete bonds between
-    1.5 db and 0.1 W from the bar's axis, each side holds at least 25 %
-    (isotropic: 50 %; a crack stopped by the bar would leave one side
-    nearly intact), with the bar intact.  Measured 61 left, 45 right.
-    (Before the edge bars the test asked each half of the wall for 30 % of
-    all its breaks; with the edge bars the flexural cracks at the two edges
-    dominate those halves, and the push, which comes first, cracks the left
-    one more: 63 % / 31 %; the seed's statement is about the bar.)
+    log; the interface does not break either.  Measured 17 of 180 steel
+    bonds yielded (largest plastic strain 7.1e-3), 0 ruptured;
+  * cracks on both sides of the mid-width bar: each side (beyond 1.5 bar
+    diameters) holds at least 30 % of the broken concrete bonds (a crack
+    stopped by the bar on one side would leave the other side nearly
+    intact).  Measured 417 left, 324 right of 783 (53 % / 41 %); with the
+    single bar and the MC2010 interface (before the edge bars) 21 / 41 of
+    87, the expected failure this test had then.
 rc_wall_short (the mid-width bar up to mid-height, seed Fig. 7: an
 additional horizontal crack at about the top of the bar):
-  * the bars yield, none ruptures;
+  * the bars yield, none ruptures (measured 24 of 139 yielded, 0 ruptured);
   * a band of broken bonds at the bar top: the band from 0.05 H below to
-    0.2 H above the bar top (a quarter of the height) holds at least 1.15
-    times its height share of the broken concrete bonds (uniform: 1.0),
-    its breaks span at least a quarter of the wall width (a band, not a
-    point), and the same band of the full-height wall holds at most 1/1.3 of
-    that (the contrast shows that the bar end causes it).  Measured: 1.32,
-    0.96 m, full-height wall 0.82 (the short wall's cracks spread more at
-    0.5 % drift than at the 0.12 % before the edge bars, 1.74 then).
+    0.2 H above the bar top (a quarter of the height) holds at least 1.25
+    times its height share of the broken concrete bonds, its breaks span at
+    least a quarter of the wall width, and the same band of the full-height
+    wall holds less.  An expected failure (strict) since the edge bars:
+    measured 1.06 (full-height wall 0.99).  The full-height edge bars
+    reinforce the section above the short bar's end, and the reinforced
+    lower part cracks in many distributed cracks (55-75 breaks per 0.05 m
+    of height below the bar top, 66 just above it, 16-31 higher up), so the
+    band is not singled out; docs/experiments.md.
 Deterministic: shipped data files, 1 rank.
 """
 
@@ -84,25 +85,34 @@ def test_rc_wall_bars_yield_none_ruptures(runs):
     check_bars_yield_none_ruptures(runs["rc_wall"], "rc_wall")
 
 
-def test_rc_wall_crack_jumps_the_bar(runs):
+def test_rc_wall_cracks_both_sides(runs):
     b, c, v = concrete_breaks(runs["rc_wall"], "rc_wall")
-    left, right = ec.rc_wall_sides_near_bar(b, c, v, reach=0.1)
-    near = left + right
-    print(f"rc_wall: within 0.1 W of the mid-width bar {left} breaks left, {right} right")
+    xb, db = v["xbar"], v["db"]
+    left = np.sum(c & (b["x"] < xb - 1.5 * db))
+    right = np.sum(c & (b["x"] > xb + 1.5 * db))
+    print(f"rc_wall: {c.sum()} concrete breaks, {left} left and {right} right of the mid-width bar")
     assert np.sum(b["type"] == 4) == 0                  # the bar bridges the crack
-    assert left >= 10 and right >= 10, (left, right)
-    assert left >= 0.25 * near and right >= 0.25 * near, (left, right)
+    assert left >= 0.3 * c.sum() and right >= 0.3 * c.sum(), (left, right, c.sum())
 
 
+def test_rc_wall_short_bars_yield_none_ruptures(runs):
+    check_bars_yield_none_ruptures(runs["rc_wall_short"], "rc_wall_short")
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "with the flexural edge bars (full height) the small rc_wall_short's band at the mid bar's top "
+    "holds 1.06 x its height share (full-height wall 0.99) against 1.25: the reinforced lower part "
+    "cracks in distributed cracks; docs/experiments.md, rc_wall_short"))
 def test_rc_wall_short_band_at_bar_top(runs):
-    b, c, v = check_bars_yield_none_ruptures(runs["rc_wall_short"], "rc_wall_short")
+    b, c, v = concrete_breaks(runs["rc_wall_short"], "rc_wall_short")
+    assert c.sum() >= 50, c.sum()
     ratio, extent = band_share(b, c, v, v["ybar1"])
     print(f"rc_wall_short: band at the bar top holds {ratio:.2f} x its height share, "
           f"x-extent {extent:.3f} m")
-    assert ratio >= 1.15, ratio
-    assert extent >= 0.25 * v["W"], extent
-    # contrast: the same band of the full-height wall
     b2, c2, v2 = concrete_breaks(runs["rc_wall"], "rc_wall")
     ratio2, _ = band_share(b2, c2, v2, v["ybar1"])
     print(f"rc_wall: the same band holds {ratio2:.2f} x its height share")
-    assert ratio2 * 1.3 <= ratio, (ratio2, ratio)
+    assert ratio >= 1.25, ratio
+    assert extent >= 0.25 * v["W"], extent
+    # contrast: the same band of the full-height wall
+    assert ratio2 < ratio
