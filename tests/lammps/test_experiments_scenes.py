@@ -74,8 +74,8 @@ def test_shipped_files_statistics():
             st = builder.read_stats(mt.ROOT / "inputs" / deck / name)
             # the RC walls have three bars (straight chains of touching discs
             # pinned during the packing): the discs jam looser along them
-            # (the wall effect), and the packings stop at 0.820-0.822 (one
-            # bar: 0.836-0.840)
+            # (the wall effect); the packings stop at 0.820-0.834 (one bar:
+            # 0.836-0.840)
             bars = st.get("atoms_type5", 0) > 0
             assert st["phi_packing"] > (0.815 if bars else 0.83), (deck, name, st["phi_packing"])
             assert st["min_gap_over_d"] >= 0.0, (deck, name)
