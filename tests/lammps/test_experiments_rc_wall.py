@@ -14,12 +14,12 @@ rc_wall (bars over the full height, seed Fig. 6: the crack is not
 continuous, it jumps the bar):
   * the bars yield and none ruptures: steel bonds with a plastic elongation
     (bond dump history n1 > 0) at the end, no steel bond in the breakage
-    log; the interface does not break either.  Measured 17 of 180 steel
-    bonds yielded (largest plastic strain 7.1e-3), 0 ruptured;
+    log; the interface does not break either.  Measured 19 of 180 steel
+    bonds yielded (largest plastic strain 5.5e-3), 0 ruptured;
   * cracks on both sides of the mid-width bar: each side (beyond 1.5 bar
     diameters) holds at least 30 % of the broken concrete bonds (a crack
     stopped by the bar on one side would leave the other side nearly
-    intact).  Measured 417 left, 324 right of 783 (53 % / 41 %); with the
+    intact).  Measured 410 left, 283 right of 738 (56 % / 38 %); with the
     single bar and the MC2010 interface (before the edge bars) 21 / 41 of
     87, the expected failure this test had then.
 rc_wall_short (the mid-width bar up to mid-height, seed Fig. 7: an
@@ -30,7 +30,7 @@ additional horizontal crack at about the top of the bar):
     times its height share of the broken concrete bonds, its breaks span at
     least a quarter of the wall width, and the same band of the full-height
     wall holds less.  An expected failure (strict) since the edge bars:
-    measured 1.06 (full-height wall 0.99).  The full-height edge bars
+    measured 1.06 (full-height wall 0.79).  The full-height edge bars
     reinforce the section above the short bar's end, and the reinforced
     lower part cracks in many distributed cracks (55-75 breaks per 0.05 m
     of height below the bar top, 66 just above it, 16-31 higher up), so the
@@ -101,7 +101,7 @@ def test_rc_wall_short_bars_yield_none_ruptures(runs):
 
 @pytest.mark.xfail(strict=True, reason=(
     "with the flexural edge bars (full height) the small rc_wall_short's band at the mid bar's top "
-    "holds 1.06 x its height share (full-height wall 0.99) against 1.25: the reinforced lower part "
+    "holds 1.06 x its height share (full-height wall 0.79) against 1.25: the reinforced lower part "
     "cracks in distributed cracks; docs/experiments.md, rc_wall_short"))
 def test_rc_wall_short_band_at_bar_top(runs):
     b, c, v = concrete_breaks(runs["rc_wall_short"], "rc_wall_short")
