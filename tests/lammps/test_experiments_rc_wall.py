@@ -2,7 +2,7 @@
 and 7: inputs/rc_wall and inputs/rc_wall_short, small versions (coarse
 discs, range-1.5 packing with the calibrated concrete of calibrated.r15.in,
 B500B bars, the MC2010 bond-slip interface; period 0.05 s, one
-displacement-controlled cycle of 0.5 % drift).
+displacement-controlled cycle of 0.5 % drift, starting at rest: rampin 1).
 
 The walls have the seed's bar at mid-width and two flexural bars near the
 edges (docs/experiments.md: the seed's single bar sits near the neutral
