@@ -67,6 +67,14 @@ foreach(test_file ${MORTAR_PYTESTS})
   endif()
 endforeach()
 
+# The rate study's 4 runs of the small specimen (two at 0.025 /s) take
+# 194-313 s alone in CI, and passed 600 s (the timeout of the others) in a
+# ctest -j2 on a machine loaded by two more runs (2026-12-21): more time
+# for it alone, not a looser check.
+if(TEST lammps.test_rate_quasi_static)
+  set_tests_properties(lammps.test_rate_quasi_static PROPERTIES TIMEOUT 1500)
+endif()
+
 # LIGGGHTS tests, when the adapter is built.
 if(TARGET liggghts-mortar)
   file(GLOB MORTAR_LIGGGHTS_PYTESTS ${CMAKE_CURRENT_SOURCE_DIR}/liggghts/test_*.py
