@@ -136,6 +136,9 @@ INELASTIC = {
     # the crushing law (session 5): elastic, and every bond crushed or softened
     "mortar_crushing": "tension 10 gn 10 crush 10 crushslope 0.2",
     "mortar_crushing_flowing": "tension 0.02 gn 1000 crush 0.02 crushslope 0.2",
+    # the bilinear softening (session 6): elastic, and every bond beyond its peak
+    "mortar_bilinear": "tension 10 gn 10 knee 0.2 kneeopen 0.2",
+    "mortar_bilinear_damaged": "tension 0.02 gn 1000 knee 0.2 kneeopen 0.2",
 }
 for _name, _laws in INELASTIC.items():
     VARIANTS[_name] = ("bond_style      mortar\n"
