@@ -262,7 +262,8 @@ def pct(x: float | None, digits: int = 2) -> str:
 
 def markdown(res: dict[str, Any]) -> str:
     rows = res["rows"]
-    head = ("| run | rate at the peak (1/s) | steps | wall (s) | wall at median throughput (s) | CPU (s) | load | fc (MPa) | fc err "
+    at = "the given throughput" if res.get("throughput_given") else "median throughput"
+    head = (f"| run | rate at the peak (1/s) | steps | wall (s) | wall at {at} (s) | CPU (s) | load | fc (MPa) | fc err "
             "| eps_p (1e-3) | eps_p err | E err | drop shift / eps_p | post-peak RMS | post-peak max | fc vs quarter rate | score |")
     lines = [head, "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for r in rows:
@@ -277,7 +278,8 @@ def markdown(res: dict[str, Any]) -> str:
     ch = res.get("chosen")
     if ch:
         text += (f"\nChosen (smallest |fc err| + |eps_p err| + |drop shift| + post-peak RMS within "
-                 f"{res['budget_s']:g} s wall at the study's median throughput "
+                 f"{res['budget_s']:g} s wall at "
+                 f"{'the throughput given' if res.get('throughput_given') else 'the study' + chr(39) + 's median throughput'} "
                  f"({res.get('throughput', float('nan')):.0f} steps/s; best "
                  f"{res.get('throughput_best', float('nan')):.0f}), with its peak "
                  f"within 3 % of the peak at a quarter of its near-peak rate): "
@@ -344,6 +346,11 @@ def main(argv: list[str] | None = None) -> int:
         old = json.loads(Path(args.from_json).read_text())
         rows = old["rows"]
         meta = {k: v for k, v in old.items() if k not in ("rows", "chosen")}
+        if args.throughput:   # the cost of each run at another throughput
+            for r in rows:
+                r["wall_quiet_s"] = round(r["steps"] / args.throughput, 1)
+            meta["throughput"] = args.throughput
+            meta["throughput_given"] = True
     else:
         base = Path(args.workdir or tempfile.mkdtemp(prefix="tts_"))
         meta = dict(date=time.strftime("%Y-%m-%d %H:%M"), commit=git_rev(), ranks=args.np,
@@ -416,7 +423,9 @@ def write_doc(path: Path, res: dict[str, Any], table: str) -> None:
             f"machine: {res.get('cores')} cores shared with other sessions, 1-minute load average "
             f"{min(loads):.1f} to {max(loads):.1f} during the runs (per run in the table); wall "
             f"times best of the repeats ({reps or 'none'}; every wall time in the json, "
-            f"`wall_all_s`), the others run once; throughput median {res.get('throughput'):.0f}, "
+            f"`wall_all_s`), the others run once; throughput "
+            f"{'for the choice (given)' if res.get('throughput_given') else 'median'} "
+            f"{res.get('throughput'):.0f}, "
             f"best {res.get('throughput_best', float('nan')):.0f} steps/s; errors against "
             f"{res.get('reference', REFERENCE)}; table written "
             f"{res.get('date')}, commit {res.get('commit')}.\n\n")
