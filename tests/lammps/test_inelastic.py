@@ -355,6 +355,8 @@ def test_bond_slip_plateau_decay_residual(wd):
 
 
 LATTICE_COEFF = "kn 1000 ks 500 tension 2 gn 0.02 cohesion 2 friction 0.3 gs 0.02"
+# the lattice pulled apart with the bilinear softening
+BILINEAR_COEFF = LATTICE_COEFF.replace("gn 0.02", "gn 0.02 knee 0.2 kneeopen 0.25")
 
 
 def lattice_files(nx=10, ny=5):
@@ -413,9 +415,11 @@ def test_energy_balance_of_a_softening_lattice(wd):
     assert error < 2e-3 * work.max(), (error, work.max())
 
 
-def test_lattice_one_and_two_ranks_agree(wd):
+@pytest.mark.parametrize("coeff", ["linear", "bilinear"])
+def test_lattice_one_and_two_ranks_agree(wd, coeff):
     files, _ = lattice_files()
-    runs = [mt.run_lammps(lattice_deck(3000), wd / f"np{n}", np_=n, files=files) for n in (1, 2)]
+    deck = lattice_deck(3000, coeff=BILINEAR_COEFF if coeff == "bilinear" else LATTICE_COEFF)
+    runs = [mt.run_lammps(deck, wd / f"np{n}", np_=n, files=files) for n in (1, 2)]
     # the sums over bonds run in another order on 2 ranks: round-off, the
     # same to 1e-9 while the lattice softens, which the breaks (a dynamic
     # event) amplify to ~1e-8 by the end of the run
@@ -432,16 +436,29 @@ def test_lattice_one_and_two_ranks_agree(wd):
     assert runs[0].col("f_m[8]").max() > 0 and runs[0].col("f_m[2]")[-1] > 0
 
 
-def test_restart_in_the_middle_of_softening(wd):
-    files, _ = lattice_files()
-    whole = mt.run_lammps(lattice_deck(2400), wd / "whole", files=files)
-    first = mt.run_lammps(lattice_deck(2400, restart_at=1200), wd / "split", files=files)
-    assert first.col("f_m[8]", block=0)[-1] > 0    # softening under way at the restart
-    resumed = mt.run_lammps(lattice_deck(2400, read="read_restart mid.restart", restart_at=None)
+def whole_split_resumed(wd, files, resume_coeff_from_file=False, **deck):
+    """The lattice run for 2400 steps at once, and run to 1200, written to a
+    restart file and resumed for 1200 (with the deck's bond_coeff, or with
+    the restart file's own coefficients)."""
+    whole = mt.run_lammps(lattice_deck(2400, **deck), wd / "whole", files=files)
+    first = mt.run_lammps(lattice_deck(2400, restart_at=1200, **deck), wd / "split", files=files)
+    resume = dict(deck, coeff=None) if resume_coeff_from_file else deck
+    resumed = mt.run_lammps(lattice_deck(2400, read="read_restart mid.restart", **resume)
                             .replace("run 2400", "run 1200"), wd / "split")
+    return whole, first, resumed
+
+
+def assert_resumed_ends_as_whole(whole, resumed, rel):
     for name in ("ebond", "ke", "f_m[7]", "f_m[8]", "f_m[2]"):
         a, b = whole.col(name)[-1], resumed.col(name)[-1]
-        assert b == pytest.approx(a, rel=1e-12, abs=1e-15), name
+        assert b == pytest.approx(a, rel=rel, abs=1e-15), name
+
+
+def test_restart_in_the_middle_of_softening(wd):
+    files, _ = lattice_files()
+    whole, first, resumed = whole_split_resumed(wd, files)
+    assert first.col("f_m[8]", block=0)[-1] > 0    # softening under way at the restart
+    assert_resumed_ends_as_whole(whole, resumed, rel=1e-12)
 
 
 def test_history_through_write_data_and_read_data(wd):
@@ -472,16 +489,11 @@ CRUSHING_COEFF = LATTICE_COEFF.replace("gn 0.02", "gn 0.02 crush 2 crushslope 0.
 def test_crushing_history_through_restart_and_data_files(wd):
     files, _ = lattice_files()
     push = dict(pull=-0.01, coeff=CRUSHING_COEFF)
-    whole = mt.run_lammps(lattice_deck(2400, **push), wd / "whole", files=files)
-    first = mt.run_lammps(lattice_deck(2400, restart_at=1200, **push), wd / "split", files=files)
+    whole, first, resumed = whole_split_resumed(wd, files, **push)
     assert first.col("f_m[8]", block=0)[-1] > 0 and first.col("f_m[7]", block=0)[-1] > 0
-    resumed = mt.run_lammps(lattice_deck(2400, read="read_restart mid.restart", **push)
-                            .replace("run 2400", "run 1200"), wd / "split")
     # round-off, not bit for bit as for softening alone: 1.5e-12 in ebond
     # after 1200 steps (session 5; the source is not found yet)
-    for name in ("ebond", "ke", "f_m[7]", "f_m[8]", "f_m[2]"):
-        a, b = whole.col(name)[-1], resumed.col(name)[-1]
-        assert b == pytest.approx(a, rel=1e-10, abs=1e-15), name
+    assert_resumed_ends_as_whole(whole, resumed, rel=1e-10)
     # write_data keeps q (column n2) and read_data gives it back
     run = mt.run_lammps(lattice_deck(1500, fix_opts="data yes bonds 1500", **push) +
                         "write_data after.data\n", wd / "data", files=files)
@@ -496,27 +508,18 @@ def test_crushing_history_through_restart_and_data_files(wd):
     assert restored.last("ebond") == pytest.approx(run.last("ebond"), rel=1e-9)
 
 
-# the lattice pulled apart with the bilinear softening
-BILINEAR_COEFF = LATTICE_COEFF.replace("gn 0.02", "gn 0.02 knee 0.2 kneeopen 0.25")
-
-
 def test_bilinear_coefficients_through_restart_and_data_files(wd):
     """The knee lives in the bond coefficients: a restart that does not give
     bond_coeff again, and a data file read without bond_coeff, continue
     the bilinear law (a lost knee would be the linear law: other forces)."""
     files, _ = lattice_files()
     pull = dict(coeff=BILINEAR_COEFF)
-    whole = mt.run_lammps(lattice_deck(2400, **pull), wd / "whole", files=files)
+    whole, first, resumed = whole_split_resumed(wd, files, resume_coeff_from_file=True, **pull)
     linear = mt.run_lammps(lattice_deck(2400), wd / "linear", files=files)
-    first = mt.run_lammps(lattice_deck(2400, restart_at=1200, **pull), wd / "split", files=files)
     assert first.col("f_m[8]", block=0)[-1] > 0    # softening under way at the restart
-    resumed = mt.run_lammps(lattice_deck(2400, read="read_restart mid.restart", coeff=None)
-                            .replace("run 2400", "run 1200"), wd / "split")
     # round-off, as for crushing (3.7e-12 in ebond after 1200 steps, the same
     # whether bond_coeff is given again or not: not the coefficients)
-    for name in ("ebond", "ke", "f_m[7]", "f_m[8]", "f_m[2]"):
-        a, b = whole.col(name)[-1], resumed.col(name)[-1]
-        assert b == pytest.approx(a, rel=1e-10, abs=1e-15), name
+    assert_resumed_ends_as_whole(whole, resumed, rel=1e-10)
     assert whole.last("ebond") != pytest.approx(linear.last("ebond"), rel=1e-3)
     # write_data writes the knee with the coefficients; read back without bond_coeff
     run = mt.run_lammps(lattice_deck(1500, fix_opts="data yes bonds 1500", **pull) +
