@@ -30,7 +30,7 @@ from calibrate.tests import run_test  # noqa: E402  (the calibration's tests)
 COLUMNS = (("fc", "fc (MPa)", 1e-6), ("strain_at_peak", "strain at fc (1e-3)", 1e3),
            ("secant_ratio", "secant / E0", 1.0), ("post13", "stress at 1.3 x / fc", 1.0),
            ("broken", "broken (compression)", 1.0), ("ft", "ft (MPa)", 1e-6),
-           ("GF", "G_F (J/m^2)", 1.0))
+           ("GF", "G_F (J/m^2)", 1.0), ("GF_notched", "G_F notched (J/m^2)", 1.0))
 
 
 def parse_point(words: list[str]) -> dict[str, float]:
@@ -47,7 +47,7 @@ def parse_point(words: list[str]) -> dict[str, float]:
 
 
 def run_point(point: dict[str, float], rate: float, np_: int, tension: bool,
-              scene: dict[str, str] | None = None) -> dict:
+              scene: dict[str, str] | None = None, notch: float = 0.0) -> dict:
     var = {k: repr(v) for k, v in point.items()}
     var.update(scene or {})
     var["ft_c"] = repr(TARGET_SOFT["ft"])
@@ -59,6 +59,11 @@ def run_point(point: dict[str, float], rate: float, np_: int, tension: bool,
     if tension:
         ten = run_test("tension", var, np_=np_, range_=1.5, rate=rate, wpost=3e-4)
         row.update(ft=ten["peak_Pa"], GF=ten["work"], E_tension=ten["E"])
+    if notch > 0:
+        nt = run_test("tension", var, np_=np_, range_=1.5, rate=rate, wpost=3e-4, notch=notch)
+        row.update(GF_notched=nt["GF"], GF_notched_dissipated=nt["GF_dissipated"],
+                   ft_net_notched=nt["net_peak_Pa"], notched_residual=nt["residual"])
+    row["seconds"] = round(time.time() - t0, 1)
     return row
 
 
@@ -81,6 +86,9 @@ def main(argv=None) -> int:
     ap.add_argument("--rate", type=float, default=0.1, help="strain rate (1/s)")
     ap.add_argument("--np", type=int, default=2, help="MPI ranks")
     ap.add_argument("--tension", action="store_true", help="also the tension test (ft, G_F)")
+    ap.add_argument("--notch", type=float, default=0.0, metavar="D",
+                    help="also the double-edge notched tension test of notch depth D x W per side "
+                         "(G_F of one crack: GF_notched, per ligament area)")
     ap.add_argument("--data", type=Path, help="another packing of the specimen's size (a tools/scenes "
                     "data file, e.g. of other disc sizes: python3 -m scenes build specimen --range "
                     "1.5 --psd ...); needs --sinc")
@@ -99,12 +107,14 @@ def main(argv=None) -> int:
         scene = dict(data=str(args.data.resolve()), sinc=str(args.sinc.resolve()))
     rows = []
     for n, p in enumerate(points, start=1):
-        row = run_point(p, args.rate, args.np, args.tension, scene)
+        row = run_point(p, args.rate, args.np, args.tension, scene, args.notch)
         rows.append(row)
         print(f"[{n}/{len(points)}] {p}: fc {row['fc'] / 1e6:.2f} MPa, strain at fc "
               f"{row['strain_at_peak']:.3e}, secant {row['secant_ratio']:.3f}, post13 "
               f"{row['post13']:.3f}" + (f", ft {row['ft'] / 1e6:.2f} MPa, G_F {row['GF']:.0f}"
-                                        if args.tension else "") + f" ({row['seconds']} s)",
+                                        if args.tension else "") +
+              (f", notched G_F {row['GF_notched']:.0f}" if args.notch > 0 else "") +
+              f" ({row['seconds']} s)",
               flush=True)
         if args.json:
             args.json.write_text(json.dumps(dict(rate=args.rate, ranks=args.np, scene=scene, rows=rows),

@@ -8,10 +8,13 @@ compression test (inputs/compression/in.compression, -var packing random,
 -var range R) with the current coefficients, measures E, nu (affine fit of
 the elastic snapshots, stress up to 0.4 x the peak), ft and fc (peak
 stresses), and with --range 1.5 (softening bonds) also the fracture energy
-G_F of the tension test (work of the platens per crack area, f_m[7] as the
-cross-check) and the shape of the compression curve (strain at the peak,
-secant modulus at the peak / initial modulus, stress at 1.3 x the peak
-strain / fc), and updates
+G_F of a third test, the double-edge notched tension test (--notch 0.1:
+work of the platens per ligament area, f_m[7] as the cross-check; the
+notch localises one crack, as the laboratory's G_F; --notch 0 takes the
+unnotched test's platen work, which also counts the damage spread over the
+specimen before the crack localises) and the shape of the compression
+curve (strain at the peak, secant modulus at the peak / initial modulus,
+stress at 1.3 x the peak strain / fc), and updates
 
   vp_c  <- vp_c sqrt(E_target / E)                 (E ~ kn ~ vp^2)
   vs_c  from ks/kn: the affine relation nu(k) = (1 - k)/(3 + k), k = ks/kn,
@@ -20,8 +23,9 @@ strain / fc), and updates
   cr_c  <- secant on fc(cr) once two values exist, else cr fc_target/fc,
            clamped to [1, 30]; if fc does not respond to cr (compression
            failure by tension breaks), cr is kept and this is reported
-  kg_c  <- kg_c GF_target / GF                     (GF ~ work of separation
-           of the bonds a crack cuts, G_n = kg_c gf_c dmean)   [softening]
+  kg_c  <- the secant of GF(kg_c) through the last iteration with another
+           kg_c, else kg_c GF_target / GF (GF ~ work of separation of the
+           bonds a crack cuts, G_n = kg_c gf_c dmean)   [softening]
   crush_c <- 0.85 crush_c while the secant modulus at the compression peak is
            above 0.7 x the initial modulus (the crushing force of the bonds /
            Ft, bond_coeff crush: a lower one crushes more bonds before the
@@ -75,11 +79,16 @@ def k_for_nu(nu):
     return (1.0 - 3.0 * nu) / (1.0 + nu)
 
 
-def measure(coef, small, np_, ft_target, range_=1.1, rate=0.2, wpost=3e-4):
+def measure(coef, small, np_, ft_target, range_=1.1, rate=0.2, wpost=3e-4, notch=0.0):
     """One tension and one compression test; wpost (m) is the crack opening
     the tension test follows after its failure (range 1.5: the softening
     tail of G_F; linear softening of a 137 N/m, 2.6 MPa crack ends at
-    2 GF/ft = 0.105 mm)."""
+    2 GF/ft = 0.105 mm).  notch > 0 (softening bonds): G_F from a third
+    test, the double-edge notched tension test of notch depth notch x W
+    per side (platen work per ligament area: the energy of the one crack
+    the notch localises, as the laboratory's G_F); GF_unnotched is then the
+    unnotched test's platen work per W, which counts the damage spread over
+    the specimen before the crack localises (docs/materials.md)."""
     var = {k: repr(float(v)) for k, v in coef.items()}
     var["ft_c"] = repr(float(ft_target))
     soft = coef.get("soft_c", 0) > 0
@@ -102,6 +111,15 @@ def measure(coef, small, np_, ft_target, range_=1.1, rate=0.2, wpost=3e-4):
         m[k] = com[k]
     m["GF"] = ten["work"]
     m["GF_dissipated"] = ten.get("dissipated", float("nan"))
+    if soft and notch > 0:
+        t3 = time.time()
+        nt = run_test("tension", var, small=small, np_=np_, range_=range_, rate=rate,
+                      wpost=wpost, notch=notch)
+        m["seconds"]["notched"] = round(time.time() - t3, 1)
+        m["dirs"].append(nt["dir"])
+        m.update(GF_unnotched=m["GF"], GF_unnotched_dissipated=m["GF_dissipated"],
+                 GF=nt["GF"], GF_dissipated=nt["GF_dissipated"], notch=notch,
+                 ft_net_notched=nt["net_peak_Pa"], notched_residual=nt["residual"])
     m["tension_residual"] = ten["residual"]
     m["tension_strain_at_peak"] = ten["strain_at_peak"]
     m["tension_broken"] = dict(total=ten["broken"], tension=ten["tension"], shear=ten["shear"])
@@ -119,6 +137,22 @@ def verdict(m, tgt):
             ok = m[k] >= b if op == ">=" else m[k] <= b
             out[k] = (m[k], f"{op} {b:g}", bool(ok))
     return out
+
+
+def kg_update(coef, m, tgt, history):
+    """kg_c for the target G_F: the secant through the last iteration with
+    another kg_c (the notched test's G_F is not proportional to kg_c: part
+    of the platens' work goes to damping and to bonds that soften beside
+    the crack), else proportional; the step is kept within a factor 2."""
+    kg, gf = coef["kg_c"], m["GF"]
+    prev = [h for h in history if abs(h["coef"]["kg_c"] - kg) > 1e-12 and h["meas"].get("GF", 0) > 0]
+    new = kg * tgt["GF"] / gf
+    if prev:
+        kg0, gf0 = prev[-1]["coef"]["kg_c"], prev[-1]["meas"]["GF"]
+        slope = (gf - gf0) / (kg - kg0)
+        if slope > 0:
+            new = kg + (tgt["GF"] - gf) / slope
+    return min(max(new, 0.5 * kg), 2.0 * kg)
 
 
 def update(coef, m, tgt, history):
@@ -151,7 +185,7 @@ def update(coef, m, tgt, history):
         new["cr_c"] = coef["cr_c"] * tgt["fc"] / fc_kt
     new["cr_c"] = min(max(new["cr_c"], 1.0), 30.0)
     if "kg_c" in coef and "GF" in tgt and m.get("GF", 0) > 0:
-        new["kg_c"] = coef["kg_c"] * tgt["GF"] / m["GF"]
+        new["kg_c"] = kg_update(coef, m, tgt, history)
     # the bend of the compression curve before its peak follows the crushing
     # force of the bonds: a lower crush_c crushes more of them before the
     # peak (docs/materials.md, the sweep); the shear energy (kgs_c) does not
@@ -224,6 +258,10 @@ def main(argv=None):
                          "quasi-static within 3 %%, docs/materials.md)")
     ap.add_argument("--wpost", type=float, default=3e-4,
                     help="crack opening (m) the tension test follows after its failure (G_F)")
+    ap.add_argument("--notch", type=float, default=None, metavar="D",
+                    help="G_F from the double-edge notched tension test, notch depth D x W per "
+                         "side; default 0.1 with --range 1.5 (the ratio of RILEM TC 162-TDF), "
+                         "0 = the unnotched test's platen work (the calibrations before session 7)")
     ap.add_argument("--write", default=None, help="default inputs/materials/calibrated[.r15].in")
     ap.add_argument("--record", default=None,
                     help="default inputs/materials/calibration[.r15].json")
@@ -234,6 +272,9 @@ def main(argv=None):
     write = args.write or str(mat / f"calibrated{sfx}.in")
     record = args.record or str(mat / f"calibration{sfx}.json")
     rate = args.rate if args.rate is not None else (0.1 if soft else 0.2)
+    notch = args.notch if args.notch is not None else (0.1 if soft else 0.0)
+    if not 0.0 <= notch < 0.5:
+        ap.error(f"--notch {notch}: the notch depth per side must be in [0, 0.5) x W")
     tgt = dict(TARGET_SOFT if soft else TARGET)
     for kv in args.target:
         k, v = kv.split("=")
@@ -252,7 +293,7 @@ def main(argv=None):
     n = 1 if args.measure_only else args.iter + 1
     for it in range(n):
         m = measure({k: coef[k] for k in base}, args.small, args.np, tgt["ft"], range_=args.range,
-                    rate=rate, wpost=args.wpost)
+                    rate=rate, wpost=args.wpost, notch=notch)
         history.append(dict(iteration=it, coef=dict(coef), meas=m))
         print(f"iteration {it}: " + ", ".join(f"{k} {coef[k]:.4g}" for k in base) + " -> " +
               f"E {m['E'] / 1e9:.2f} GPa, nu {m['nu']:.3f}, ft {m['ft'] / 1e6:.2f} MPa, "
@@ -265,11 +306,13 @@ def main(argv=None):
             print("  " + "; ".join(f"{k} {val:.4g} ({t}: {'ok' if ok else 'MISSED'})"
                                    for k, (val, t, ok) in v.items()) +
                   f"; GF from f_m[7] {m['GF_dissipated']:.4g} J/m^2, tension residual "
-                  f"{m['tension_residual']:.3f}", flush=True)
+                  f"{m['tension_residual']:.3f}" +
+                  (f"; notched test (notch {notch:g} W per side), unnotched GF "
+                   f"{m['GF_unnotched']:.4g} J/m^2" if "GF_unnotched" in m else ""), flush=True)
         # the record after every iteration (a long calibration may be stopped)
         Path(record).write_text(json.dumps(dict(target=tgt, small=args.small, range=args.range,
-                                                rate=rate, wpost=args.wpost, held=args.hold,
-                                                history=history),
+                                                rate=rate, wpost=args.wpost, notch=notch,
+                                                held=args.hold, history=history),
                                            indent=1, default=float))
         if it < n - 1:
             new = update(coef, m, tgt, history)
@@ -292,8 +335,8 @@ def main(argv=None):
         write_include(write, best["coef"], best["meas"], tgt, args.small, history, args.hold)
         print(f"wrote {write}")
     Path(record).write_text(json.dumps(dict(target=tgt, small=args.small, range=args.range,
-                                            rate=rate, wpost=args.wpost, held=args.hold,
-                                            history=history),
+                                            rate=rate, wpost=args.wpost, notch=notch,
+                                            held=args.hold, history=history),
                                        indent=1, default=float))
     print(f"wrote {record}")
 

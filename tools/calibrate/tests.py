@@ -36,13 +36,17 @@ def scene_include(small, range_):
 
 
 def run_test(mode, variables, small=False, np_=2, keep=None, timeout=3600, range_=1.1,
-             rate=0.2, wpost=None):
+             rate=0.2, wpost=None, notch=0.0):
     """Run the deck in `mode` (tension|compression) with material variables
     {name: value} on the specimen of interaction range range_ at the
     strain rate `rate` (1/s); return dict(E, nu, peak, first_break_stress,
     the curve_metrics, dir).  wpost (m): platen travel after the failure
     (stress below half the peak) = the crack opening the tension test
-    follows to measure the fracture energy (default: the deck's epost)."""
+    follows to measure the fracture energy (default: the deck's epost).
+    notch > 0 (tension): the double-edge notched test of the deck (-var
+    notch, inputs/compression/notch.in); E and nu are then not measured
+    (the notch is in the fitted part) and GF (J/m^2) = the platen work per
+    ligament area W (1 - 2 notch) x 1 m, GF_dissipated likewise from f_m[7]."""
     wd = Path(keep) if keep else Path(tempfile.mkdtemp(prefix=f"calib_{mode}_"))
     s = scene_include(small, range_)
     var = dict(packing="random", mode=mode, small=1 if small else 0, range=range_,
@@ -51,6 +55,8 @@ def run_test(mode, variables, small=False, np_=2, keep=None, timeout=3600, range
                rate=rate)
     if wpost is not None:
         var["epost"] = wpost / s["H"]
+    if notch > 0:
+        var["notch"] = notch
     var.update(variables)
     for attempt in (1, 2):      # one retry: the shared build directory may be relinking
         try:
@@ -65,11 +71,17 @@ def run_test(mode, variables, small=False, np_=2, keep=None, timeout=3600, range
     sign = 1 if mode == "compression" else -1
     ss = read_table(wd / "stress_strain.txt").data
     peak = float(ss[:, 1].max())
-    E, nu, pts = elastic_fit(wd, s["W"], s["H"], sign, smax=peak * 1e6)
+    E, nu = (float("nan"),) * 2 if notch > 0 else \
+        elastic_fit(wd, s["W"], s["H"], sign, smax=peak * 1e6)[:2]
     brk = ss[ss[:, 2] > 0]
     first = float(brk[0, 1]) if len(brk) else float("nan")
     out = dict(E=E, nu=nu, peak=peak, first_break_stress=first * 1e6, dir=str(wd),
                broken=run.last("f_m[2]"), tension=run.last("f_m[3]"), shear=run.last("f_m[4]"),
                rate=rate, range=range_)
     out.update(curve_metrics(ss, s["H"], s["W"]))
+    if notch > 0:
+        ligament = 1.0 - 2.0 * notch        # share of the width
+        out.update(notch=notch, GF=out["work"] / ligament,
+                   GF_dissipated=out.get("dissipated", float("nan")) / ligament,
+                   net_peak_Pa=out["peak_Pa"] / ligament)
     return out

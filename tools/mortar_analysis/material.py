@@ -128,11 +128,14 @@ def elastic_fit(workdir: str | Path, W: float, H: float, sign: int,
 
 @dataclass(frozen=True)
 class SpecimenTest:
-    """What the deck's log says of its test: mode, width, height (m)."""
+    """What the deck's log says of its test: mode, width, height (m) and,
+    for a notched tension test (-var notch), the ligament (m) between the
+    two notches (None without a notch)."""
 
     mode: str
     W: float
     H: float
+    ligament: float | None = None
 
     @staticmethod
     def from_log(path: str | Path) -> "SpecimenTest":
@@ -143,13 +146,17 @@ class SpecimenTest:
         if not m or not t:
             raise AnalysisError("not a log of inputs/compression/in.compression (no 'test:' and "
                                 "'specimen: ... W = .. m, H0 = .. m' lines)", path)
-        return SpecimenTest(t.group(1), float(m.group(1)), float(m.group(2)))
+        n = re.search(r"^notch: .*ligament (\S+) m", text, re.M)
+        return SpecimenTest(t.group(1), float(m.group(1)), float(m.group(2)),
+                            float(n.group(1)) if n else None)
 
 
 def measure(workdir: str | Path) -> dict[str, float | str]:
     """E, nu, the peak (ft or fc) and the curve's shape of a run directory
     of in.compression (log.lammps, stress_strain.txt, atoms.*.dump,
-    breaks.log)."""
+    breaks.log).  A notched tension test gives instead GF (J/m^2, platen
+    work per ligament area), GF_dissipated (f_m[7] likewise) and ft_net
+    (Pa, peak force per ligament)."""
     workdir = Path(workdir)
     test = SpecimenTest.from_log(workdir / "log.lammps")
     ss = read_table(require_file(workdir / "stress_strain.txt", "stress-strain table")).data
@@ -157,6 +164,15 @@ def measure(workdir: str | Path) -> dict[str, float | str]:
         raise AnalysisError("stress-strain table with fewer than 3 rows", workdir / "stress_strain.txt")
     out: dict[str, float | str] = dict(mode=test.mode, W=test.W, H=test.H)
     out.update(curve_metrics(ss, test.H, test.W))
+    if test.ligament is not None:
+        # the notches sit in the fitted middle of the specimen: no E, nu; the
+        # crack's energy per ligament area, the net-section strength
+        share = test.ligament / test.W
+        out.update(ligament=test.ligament, GF=float(out["work"]) / share,
+                   ft_net=float(out["peak_Pa"]) / share)
+        if "dissipated" in out:
+            out["GF_dissipated"] = float(out["dissipated"]) / share
+        return out
     sign = 1 if test.mode == "compression" else -1
     E, nu, _ = elastic_fit(workdir, test.W, test.H, sign, smax=float(out["peak_Pa"]))
     out.update(E=E, nu=nu)

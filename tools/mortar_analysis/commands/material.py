@@ -27,6 +27,14 @@ def add_parser(sub, parents) -> None:
 
 
 def report_lines(m: dict) -> list[str]:
+    if "ligament" in m:
+        return [f"notched tension test of a specimen {m['W']:g} m x {m['H']:g} m, "
+                f"ligament {m['ligament']:g} m:",
+                f"  G_F {m['GF']:8.1f} J/m^2 (platen work per ligament area; "
+                f"bonds' own dissipation {m.get('GF_dissipated', float('nan')):.1f})",
+                f"  ft_net {m['ft_net'] / 1e6:6.2f} MPa (peak force per ligament; nominal "
+                f"{m['peak_Pa'] / 1e6:.2f} MPa)",
+                f"  stress at the end / peak {m['residual']:.3f} (G_F is complete near 0)"]
     peak = "fc" if m["mode"] == "compression" else "ft"
     return [f"{m['mode']} test of a specimen {m['W']:g} m x {m['H']:g} m:",
             f"  E  {m['E'] / 1e9:8.2f} GPa   (affine fit of the disc displacements, elastic stage)",
