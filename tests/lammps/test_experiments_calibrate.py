@@ -76,6 +76,22 @@ def test_fracture_energy_factor_scales_with_gf():
     assert new["kgs_c"] == 1.0                                  # never adjusted
 
 
+def test_fracture_energy_factor_secant_through_the_last_other_kg():
+    # the notched test's G_F is affine in kg_c (part of the platens' work goes
+    # to dashpots and to bonds beside the crack): GF = 100 + 1600 kg_c; the
+    # secant through two iterations lands on the target, the proportional
+    # rule would not
+    def gf(kg):
+        return 100.0 + 1600.0 * kg
+    c0, c1 = dict(SOFT, kg_c=0.05), dict(SOFT, kg_c=0.042)
+    hist = [dict(coef=c0, meas=soft_meas(GF=gf(0.05))), dict(coef=c1, meas=soft_meas(GF=gf(0.042)))]
+    new = update(c1, soft_meas(GF=gf(0.042)), TARGET_SOFT, history=hist)
+    assert gf(new["kg_c"]) == pytest.approx(TARGET_SOFT["GF"], rel=1e-12)
+    # a step of more than a factor 2 is cut to it
+    far = update(c1, soft_meas(GF=1000.0), TARGET_SOFT, history=[])
+    assert far["kg_c"] == pytest.approx(0.5 * 0.042)
+
+
 def test_crushing_force_lowered_while_the_curve_is_too_straight():
     crushing = dict(SOFT, crush_c=6.0, crs_c=0.23)
     new = update(crushing, soft_meas(secant_ratio=0.95, post13=0.1), TARGET_SOFT, history=[])

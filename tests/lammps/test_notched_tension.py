@@ -122,3 +122,17 @@ def test_bad_notch_stops_the_deck(tmp_path, variables, text):
     assert msg is not None and run.returncode != 0, run.stdout[-2000:]
     assert msg.startswith(f"ERROR: {text}"), msg
     assert "Loop time" not in run.log      # stopped before any run
+
+
+def test_material_analysis_reports_the_notched_test(notched):
+    # python3 -m mortar_analysis material reads the notch from the log: G_F
+    # per ligament, no E and nu (the notch is in the fitted middle)
+    from mortar_analysis import material
+    from mortar_analysis.commands.material import report_lines
+    m = material.measure(notched["dir"])
+    s = scene_include(True, 1.5)
+    assert m["ligament"] == pytest.approx((1 - 2 * NOTCH) * s["W"], rel=1e-9)
+    assert m["GF"] == pytest.approx(notched["GF"], rel=1e-12)
+    assert m["ft_net"] == pytest.approx(notched["net_peak_Pa"], rel=1e-12)
+    assert "E" not in m and "nu" not in m
+    assert report_lines(m)[1].split()[:2] == ["G_F", f"{m['GF']:.1f}"]
