@@ -15,7 +15,7 @@ import rate_study  # noqa: E402
 def test_peaks_within_3_percent_at_a_quarter_of_the_rate():
     res = rate_study.study(range_=1.5, small=True, rate=0.1, np_=2)
     rows = {r["key"]: r for r in res["rows"]}
-    for key in ("ft", "fc"):
+    for key in ("ft", "fc", "ft_net_notched"):   # the three tests of the calibration
         assert abs(rows[key]["change"]) < 0.03, (key, rows[key])
     # the tests did load the specimen to failure: peaks of calibrated concrete
     assert 1.5e6 < rows["ft"]["slow"] < 4.0e6

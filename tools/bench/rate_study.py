@@ -24,21 +24,25 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 from calibrate.__main__ import TARGET, TARGET_SOFT, measure  # noqa: E402  (the calibration's tests)
 
 # (measure of calibrate.measure, label)
-MEASURES = (("ft", "ft, direct tension (Pa)"), ("GF", "G_F, platen work per crack area (J/m^2)"),
+MEASURES = (("ft", "ft, direct tension (Pa)"),
+            ("ft_net_notched", "net strength, notched tension (Pa)"),
+            ("GF", "G_F, notched tension, per ligament area (J/m^2)"),
+            ("GF_unnotched", "platen work per W of the unnotched test (J/m^2)"),
             ("fc", "fc (Pa)"), ("strain_at_peak", "strain at fc"))
 
 
-def study(range_: float, small: bool, rate: float, np_: int) -> dict:
-    """The calibration's two tests (calibrate.measure: the calibrated
-    material of the range, at the calibration's target ft) at `rate` and
-    rate/4."""
+def study(range_: float, small: bool, rate: float, np_: int, notch: float = 0.1) -> dict:
+    """The calibration's tests (calibrate.measure: the calibrated material
+    of the range, at the calibration's target ft; with softening bonds
+    also the notched tension test of notch depth `notch`, 0 = none) at
+    `rate` and rate/4."""
     soft = abs(range_ - 1.5) < 1e-9
     ft_target = (TARGET_SOFT if soft else TARGET)["ft"]
     coef = {"soft_c": 1} if soft else {}
     results: dict = {}
     for r in (rate, rate / 4):
         t0 = time.time()
-        m = measure(coef, small, np_, ft_target, range_=range_, rate=r)
+        m = measure(coef, small, np_, ft_target, range_=range_, rate=r, notch=notch if soft else 0.0)
         results[r] = m
         print(f"at {r:g} /s: ft {m['ft'] / 1e6:.4g} MPa, G_F {m.get('GF', float('nan')):.4g} J/m^2, "
               f"fc {m['fc'] / 1e6:.4g} MPa, {time.time() - t0:.0f} s", flush=True)
@@ -69,10 +73,12 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--small", action="store_true", help="the small specimen")
     p.add_argument("--rate", type=float, default=0.1, help="strain rate (1/s); also run at rate/4")
     p.add_argument("--np", type=int, default=2)
+    p.add_argument("--notch", type=float, default=0.1,
+                   help="notch depth per side of the notched tension test (softening bonds; 0 = none)")
     p.add_argument("--json")
     p.add_argument("--markdown")
     args = p.parse_args(argv)
-    res = study(args.range, args.small, args.rate, args.np)
+    res = study(args.range, args.small, args.rate, args.np, args.notch)
     text = markdown(res)
     print(text)
     if args.json:
@@ -82,8 +88,9 @@ def main(argv: list[str] | None = None) -> int:
         with open(args.markdown, "w") as f:
             f.write(text)
     # issue 12's criterion is on the peaks; G_F (the softening tail) is reported
-    worst = max(abs(row["change"]) for row in res["rows"] if row["key"] in ("ft", "fc"))
-    print(f"largest change of the peaks ft, fc: {100 * worst:.2f} % (quasi-static within 3 %: "
+    worst = max(abs(row["change"]) for row in res["rows"]
+                if row["key"] in ("ft", "fc", "ft_net_notched"))
+    print(f"largest change of the peaks ft, fc (and the notched net strength): {100 * worst:.2f} % (quasi-static within 3 %: "
           f"{'yes' if worst <= 0.03 else 'no'})")
     return 0
 
