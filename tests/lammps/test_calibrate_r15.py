@@ -26,8 +26,9 @@ from calibrate.tests import run_test, scene_include  # noqa: E402
 
 
 # the small r15 specimen with calibrated.r15.in, measured (tools/calibrate.tests.run_test, 1 rank, 0.1 /s)
-SMALL_FT = 2.437e6     # Pa (default specimen: 2.64 MPa)
-SMALL_GF = 87.4        # J/m^2 (default specimen: 201.9; a size effect, docs/materials.md)
+SMALL_FT = 2.318e6     # Pa (default specimen: 2.52 MPa)
+SMALL_GF = 103.6       # J/m^2, platen work per W of the unnotched test (default specimen: 260;
+                       # a size effect of the spread damage, docs/materials.md)
 
 
 def index_vars(path):

@@ -25,6 +25,9 @@ from mortar_analysis.datafile import read_data
 DECK = mt.ROOT / "inputs" / "compression" / "in.compression"
 SDIR = mt.ROOT / "inputs" / "compression"
 NOTCH = 0.1          # the calibration's notch depth per side (x W)
+# the small r15 specimen with calibrated.r15.in, measured (run_test, 1 rank,
+# 0.1 /s; the default specimen: 141.8 J/m^2, the calibration's G_F)
+SMALL_GF_NOTCHED = 106.8     # J/m^2
 
 
 def slot_mask(xy, s, notch, width):
@@ -98,6 +101,7 @@ def test_notched_crack_runs_between_the_notches(notched):
           f"of the notch plane; G_F {notched['GF']:.1f} J/m^2 (f_m[7] {notched['GF_dissipated']:.1f}),"
           f" ft_net {notched['net_peak_Pa'] / 1e6:.3f} MPa, residual {notched['residual']:.4f}")
     assert conc.sum() >= 10
+    assert SMALL_GF_NOTCHED * 0.85 < notched["GF"] < SMALL_GF_NOTCHED * 1.15
     assert near.mean() >= 0.9                     # one crack, at the notch
     assert notched["residual"] < 0.02             # through: the work is complete
     assert 0.3 * notched["GF"] < notched["GF_dissipated"] < notched["GF"]

@@ -210,6 +210,9 @@ def write_include(path, coef, meas, tgt, small, history, held=()):
              f"# iterations: {len(history)}"]
     if held:
         lines.append("# held at their starting values (--hold): " + ", ".join(held))
+    if meas.get("notch", 0) > 0:
+        lines.append(f"# G_F: the double-edge notched tension test, notch {meas['notch']:g} x W "
+                     f"per side (unnotched platen work {meas['GF_unnotched']:.4g} J/m^2)")
     if "GF" in meas:
         v = verdict(meas, tgt)
         lines.append("# issue 12 targets: " + "; ".join(
