@@ -28,7 +28,8 @@ MEASURES = (("ft", "ft, direct tension (Pa)"),
             ("ft_net_notched", "net strength, notched tension (Pa)"),
             ("GF", "G_F, notched tension, per ligament area (J/m^2)"),
             ("GF_unnotched", "platen work per W of the unnotched test (J/m^2)"),
-            ("fc", "fc (Pa)"), ("strain_at_peak", "strain at fc"))
+            ("fc", "fc (Pa)"), ("strain_at_peak", "strain at fc"),
+            ("secant_ratio", "secant at fc / E0"), ("post13", "stress at 1.3 x the peak strain / fc"))
 
 
 def study(range_: float, small: bool, rate: float, np_: int, notch: float = 0.1) -> dict:
