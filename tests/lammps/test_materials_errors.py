@@ -76,3 +76,17 @@ def test_rcwalls_unknown_variant(tmp_path):
         calibrate_main(["rcwalls", "--only", "nonsense", "--record", str(tmp_path / "r.json")])
     assert "unknown variant" in str(exc.value) and "table" in str(exc.value)
     assert not (tmp_path / "r.json").exists()
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["--range", "1.5", "--notch", "0.5"], "--notch 0.5: the notch depth per side must be in [0, 0.5)"),
+    (["--range", "1.5", "--notch", "-0.1"], "--notch -0.1: the notch depth per side must be in [0, 0.5)"),
+    (["--range", "1.5", "--slow", "1.5"], "--slow 1.5: the rate factor after the first break must be in [0, 1]"),
+    (["--range", "1.5", "--slow", "-0.25"], "--slow -0.25: the rate factor after the first break must be in [0, 1]"),
+])
+def test_bad_concrete_options(argv, words, tmp_path, capsys):
+    # the concrete calibration refuses them before any run
+    with pytest.raises(SystemExit):
+        calibrate_main(argv + ["--record", str(tmp_path / "r.json")])
+    assert words in capsys.readouterr().err
+    assert not (tmp_path / "r.json").exists()

@@ -14,7 +14,9 @@ notch localises one crack, as the laboratory's G_F; --notch 0 takes the
 unnotched test's platen work, which also counts the damage spread over the
 specimen before the crack localises) and the shape of the compression
 curve (strain at the peak, secant modulus at the peak / initial modulus,
-stress at 1.3 x the peak strain / fc), and updates
+stress at 1.3 x the peak strain / fc; the compression test slows to
+--slow 0.25 x the rate at its first broken bond, so that the post-peak
+branch is quasi-static), and updates
 
   vp_c  <- vp_c sqrt(E_target / E)                 (E ~ kn ~ vp^2)
   vs_c  from ks/kn: the affine relation nu(k) = (1 - k)/(3 + k), k = ks/kn,
@@ -79,7 +81,8 @@ def k_for_nu(nu):
     return (1.0 - 3.0 * nu) / (1.0 + nu)
 
 
-def measure(coef, small, np_, ft_target, range_=1.1, rate=0.2, wpost=3e-4, notch=0.0):
+def measure(coef, small, np_, ft_target, range_=1.1, rate=0.2, wpost=3e-4, notch=0.0,
+            slow=0.0):
     """One tension and one compression test; wpost (m) is the crack opening
     the tension test follows after its failure (range 1.5: the softening
     tail of G_F; linear softening of a 137 N/m, 2.6 MPa crack ends at
@@ -88,7 +91,10 @@ def measure(coef, small, np_, ft_target, range_=1.1, rate=0.2, wpost=3e-4, notch
     per side (platen work per ligament area: the energy of the one crack
     the notch localises, as the laboratory's G_F); GF_unnotched is then the
     unnotched test's platen work per W, which counts the damage spread over
-    the specimen before the crack localises (docs/materials.md)."""
+    the specimen before the crack localises (docs/materials.md).  slow > 0:
+    the compression test goes on at slow x rate from its first broken bond
+    (the deck's rslow): its post-peak branch at a quasi-static rate (at 0.1
+    /s the branch ends later than at 0.025 /s, docs/materials.md)."""
     var = {k: repr(float(v)) for k, v in coef.items()}
     var["ft_c"] = repr(float(ft_target))
     soft = coef.get("soft_c", 0) > 0
@@ -96,8 +102,10 @@ def measure(coef, small, np_, ft_target, range_=1.1, rate=0.2, wpost=3e-4, notch
     ten = run_test("tension", var, small=small, np_=np_, range_=range_, rate=rate,
                    wpost=wpost if soft else None)
     t1 = time.time()
-    com = run_test("compression", dict(var, epost=2e-4) if soft else var, small=small, np_=np_,
-                   range_=range_, rate=rate)
+    cvar = dict(var, epost=2e-4) if soft else dict(var)
+    if slow > 0:
+        cvar["rslow"] = repr(slow * rate)
+    com = run_test("compression", cvar, small=small, np_=np_, range_=range_, rate=rate)
     t2 = time.time()
     m = dict(E=0.5 * (ten["E"] + com["E"]), E_tension=ten["E"], E_compression=com["E"],
              nu=com["nu"], nu_tension=ten["nu"], ft=ten["peak_Pa"], fc=com["peak_Pa"],
@@ -265,6 +273,10 @@ def main(argv=None):
                     help="G_F from the double-edge notched tension test, notch depth D x W per "
                          "side; default 0.1 with --range 1.5 (the ratio of RILEM TC 162-TDF), "
                          "0 = the unnotched test's platen work (the calibrations before session 7)")
+    ap.add_argument("--slow", type=float, default=None, metavar="F",
+                    help="the compression test goes on at F x rate from its first broken bond "
+                         "(its post-peak branch quasi-static); default 0.25 with --range 1.5, "
+                         "0 = the constant rate")
     ap.add_argument("--write", default=None, help="default inputs/materials/calibrated[.r15].in")
     ap.add_argument("--record", default=None,
                     help="default inputs/materials/calibration[.r15].json")
@@ -278,6 +290,9 @@ def main(argv=None):
     notch = args.notch if args.notch is not None else (0.1 if soft else 0.0)
     if not 0.0 <= notch < 0.5:
         ap.error(f"--notch {notch}: the notch depth per side must be in [0, 0.5) x W")
+    slow = args.slow if args.slow is not None else (0.25 if soft else 0.0)
+    if not 0.0 <= slow <= 1.0:
+        ap.error(f"--slow {slow}: the rate factor after the first break must be in [0, 1] (0 = off)")
     tgt = dict(TARGET_SOFT if soft else TARGET)
     for kv in args.target:
         k, v = kv.split("=")
@@ -296,7 +311,7 @@ def main(argv=None):
     n = 1 if args.measure_only else args.iter + 1
     for it in range(n):
         m = measure({k: coef[k] for k in base}, args.small, args.np, tgt["ft"], range_=args.range,
-                    rate=rate, wpost=args.wpost, notch=notch)
+                    rate=rate, wpost=args.wpost, notch=notch, slow=slow)
         history.append(dict(iteration=it, coef=dict(coef), meas=m))
         print(f"iteration {it}: " + ", ".join(f"{k} {coef[k]:.4g}" for k in base) + " -> " +
               f"E {m['E'] / 1e9:.2f} GPa, nu {m['nu']:.3f}, ft {m['ft'] / 1e6:.2f} MPa, "
@@ -315,7 +330,7 @@ def main(argv=None):
         # the record after every iteration (a long calibration may be stopped)
         Path(record).write_text(json.dumps(dict(target=tgt, small=args.small, range=args.range,
                                                 rate=rate, wpost=args.wpost, notch=notch,
-                                                held=args.hold, history=history),
+                                                slow=slow, held=args.hold, history=history),
                                            indent=1, default=float))
         if it < n - 1:
             new = update(coef, m, tgt, history)
@@ -339,7 +354,7 @@ def main(argv=None):
         print(f"wrote {write}")
     Path(record).write_text(json.dumps(dict(target=tgt, small=args.small, range=args.range,
                                             rate=rate, wpost=args.wpost, notch=notch,
-                                            held=args.hold, history=history),
+                                            slow=slow, held=args.hold, history=history),
                                        indent=1, default=float))
     print(f"wrote {record}")
 
