@@ -99,10 +99,6 @@ def test_rc_wall_short_bars_yield_none_ruptures(runs):
     check_bars_yield_none_ruptures(runs["rc_wall_short"], "rc_wall_short")
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "with the flexural edge bars (full height) the small rc_wall_short's band at the mid bar's top "
-    "holds 1.06 x its height share (full-height wall 0.79) against 1.25: the reinforced lower part "
-    "cracks in distributed cracks; docs/experiments.md, rc_wall_short"))
 def test_rc_wall_short_band_at_bar_top(runs):
     b, c, v = concrete_breaks(runs["rc_wall_short"], "rc_wall_short")
     assert c.sum() >= 50, c.sum()

@@ -102,8 +102,8 @@ DEFAULTS = {
                     anchor=0.07, top=1.0, edge=0.05, etop=1.0, psd="fuller:15e-3,30e-3",
                     psd_small="fuller:20e-3,40e-3", db_small=0.025),
     "rc_wall_short": dict(W=1.0, H=0.8, hbase=0.10, ext=0.10, hbeam=0.10, db=0.02, xb=0.5,
-                          anchor=0.07, top=0.5, edge=0.05, etop=1.0, psd="fuller:15e-3,30e-3",
-                          psd_small="fuller:20e-3,40e-3", db_small=0.025),
+                          anchor=0.07, top=0.5, edge=0.05, etop=1.0, cedge=0.15,
+                          psd="fuller:15e-3,30e-3", psd_small="fuller:20e-3,40e-3", db_small=0.025),
     # virtual test of the masonry joints (tools/calibrate joints): two
     # blocks W x hbk, one bed joint between them, glued to a fixed base
     # and to a loading platen
@@ -222,10 +222,15 @@ def scene_def(name, small=False, overrides=None):
         # neutral axis of the cantilever and is hardly strained).  Each bar
         # runs from the base anchorage up to top x H (the seed's bar) or
         # etop x H (the edge bars); a full height (>= 1) goes into the beam
-        # by the anchorage length
+        # by the anchorage length.  With cedge > 0 (rc_wall_short), two more
+        # flexural bars with their centres cedge (m) from the faces, cut off
+        # with the seed's bar at top x H: the inner layer of the end zones'
+        # steel ends at the bar cut-off, the edge bars go on (part of the
+        # vertical steel curtailed, docs/experiments.md, rc_wall_short)
         W, H, hbase, ext, hbeam, db, xb, anchor, top, edge, etop = (
             p[k] for k in ("W", "H", "hbase", "ext", "hbeam", "db", "xb", "anchor", "top",
                            "edge", "etop"))
+        cedge = p.get("cedge", 0.0)
         xbar = xb * W
         if edge > 0 and not (db < edge < xbar - db):
             raise ValueError(f"edge bars at {edge} m: must lie between db and the middle bar")
@@ -237,6 +242,11 @@ def scene_def(name, small=False, overrides=None):
             ys = y0 + db * (0.5 + np.arange(nb))
             return np.column_stack([np.full(nb, xk), ys, np.full(nb, 0.5 * db * (1 - 1e-9))])
         bars = [chain(xbar, top)] + ([chain(edge, etop), chain(W - edge, etop)] if edge > 0 else [])
+        if cedge > 0:
+            if not (edge > 0 and edge + 2 * db < cedge < xbar - 2 * db):
+                raise ValueError(f"curtailed bars at {cedge} m: must lie between the edge bars "
+                                 "and the middle bar, 2 db from both")
+            bars += [chain(cedge, top), chain(W - cedge, top)]
         pinned = np.vstack(bars)
         nb = len(bars[0])
         regions = [Rect("base", -ext, W + ext, -hbase, 0, b),
@@ -250,11 +260,14 @@ def scene_def(name, small=False, overrides=None):
                  ybar0=y0, ybar1=y0 + nb * db, nbars=len(bars))
         if edge > 0:
             v.update(xedge1=edge, xedge2=W - edge, yedge1=y0 + len(bars[1]) * db)
+        if cedge > 0:
+            v.update(xcut1=cedge, xcut2=W - cedge, ycut1=y0 + len(bars[3]) * db)
         return SceneDef(name, regions, (-ext, W + ext, -hbase, H + hbeam), p["psd"], rule,
                         pinned=pinned, vars=v,
                         notes="reinforced concrete wall: chains of steel discs (type 5, steel "
                               "bonds type 4, interface bonds type 5) at x = xbar"
                               + (" and at xedge1, xedge2 (flexural bars)" if edge > 0 else "")
+                              + (" and xcut1, xcut2 (flexural bars cut off at ycut1)" if cedge > 0 else "")
                               + " from the base anchorage up to ybar1; loading beam glued on top")
     raise KeyError(name)
 
