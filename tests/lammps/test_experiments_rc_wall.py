@@ -5,10 +5,10 @@ B500B bars, the MC2010 bond-slip interface; period 0.05 s, one
 displacement-controlled cycle of 0.5 % drift, starting at rest: rampin 1).
 
 The walls have the seed's bar at mid-width and two flexural bars near the
-edges (docs/experiments.md: the seed's single bar sits near the neutral
-axis of the cantilever and never yields; a shear wall has its tension
-reinforcement at its ends).  Each bar strip holds as_s = 1.5e-3 m^2 of
-steel per m of thickness (the decks' default).
+edges (rc_wall_short: two more, cut off; docs/experiments.md: the seed's
+single bar sits near the neutral axis of the cantilever and never yields;
+a shear wall has its tension reinforcement at its ends).  Each bar strip
+holds as_s = 1.5e-3 m^2 of steel per m of thickness (the decks' default).
 
 rc_wall (bars over the full height, seed Fig. 6: the crack is not
 continuous, it jumps the bar):
@@ -23,18 +23,20 @@ continuous, it jumps the bar):
     single bar and the MC2010 interface (before the edge bars) 21 / 41 of
     87, the expected failure this test had then.
 rc_wall_short (the mid-width bar up to mid-height, seed Fig. 7: an
-additional horizontal crack at about the top of the bar):
-  * the bars yield, none ruptures (measured 24 of 139 yielded, 0 ruptured);
+additional horizontal crack at about the top of the bar; with it two inner
+flexural bars 0.15 m from the faces end there, the edge bars go on: part
+of the vertical steel is cut off, docs/experiments.md):
+  * the bars yield, none ruptures (measured 12 of 201 yielded, all in the
+    left edge bar about the cut-off, 0 ruptured);
   * a band of broken bonds at the bar top: the band from 0.05 H below to
     0.2 H above the bar top (a quarter of the height) holds at least 1.25
     times its height share of the broken concrete bonds, its breaks span at
     least a quarter of the wall width, and the same band of the full-height
-    wall holds less.  An expected failure (strict) since the edge bars:
-    measured 1.06 (full-height wall 0.79).  The full-height edge bars
-    reinforce the section above the short bar's end, and the reinforced
-    lower part cracks in many distributed cracks (55-75 breaks per 0.05 m
-    of height below the bar top, 66 just above it, 16-31 higher up), so the
-    band is not singled out; docs/experiments.md.
+    wall holds less.  Measured 1.89, 0.97 m (full-height wall 0.79).  With
+    only the mid-width bar cut off (the edge bars full height) it was an
+    expected failure, 1.06: that bar sits near the neutral axis, and the
+    distributed diagonal cracks hid its end; with all bars cut off the
+    wall breaks at the cut-off before any bar yields (band 0.78).
 Deterministic: shipped data files, 1 rank.
 """
 
