@@ -26,8 +26,8 @@ from calibrate.tests import run_test, scene_include  # noqa: E402
 
 
 # the small r15 specimen with calibrated.r15.in, measured (tools/calibrate.tests.run_test, 1 rank, 0.1 /s)
-SMALL_FT = 2.318e6     # Pa (default specimen: 2.52 MPa)
-SMALL_GF = 103.6       # J/m^2, platen work per W of the unnotched test (default specimen: 260;
+SMALL_FT = 2.375e6     # Pa (default specimen: 2.58 MPa)
+SMALL_GF = 120.5       # J/m^2, platen work per W of the unnotched test (default specimen: 316;
                        # a size effect of the spread damage, docs/materials.md)
 
 

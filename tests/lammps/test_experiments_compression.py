@@ -4,10 +4,13 @@ calibrated concrete: inputs/compression/in.compression -var packing random
 bonds that soften in tension and crush in compression, docs/materials.md).
 
 What the seed reports, what the material promises, and what is asserted
-(thresholds justified inline; measured on this run, 1 rank, 2026-12-21:
-first break at 0.91 x peak, E0 20.1 GPa, peak 31.7 MPa at 2.50e-3, secant
-0.63 E0, 0.74 x peak at 1.1 x the peak strain, 226 breaks, 12 % of the crack
-segments within 30 deg of the horizontal; tools/bench/compression_numbers.py):
+(thresholds justified inline; measured on this run, 1 rank, 2026-12-22,
+the session-7 concrete: peak 31.7 MPa at 2.75e-3, secant 0.54 E0, 0.84 x
+peak at 1.1 x the peak strain, post-peak minimum 0.39 x peak, 184 breaks,
+7 % of the crack segments within 30 deg of the horizontal; session 6's
+concrete, 2026-12-21: first break at 0.91 x peak, E0 20.1 GPa, peak 31.7
+MPa at 2.50e-3, secant 0.63 E0, 0.74 x peak at 1.1 x, 226 breaks, 12 %;
+tools/bench/compression_numbers.py):
   * stage 1 is elastic: no spring breaks, and the curve starts with a
     straight line (the initial modulus E0);
   * the curve bends before the peak (the bonds crush one after the other),
@@ -79,11 +82,12 @@ def test_softening_branch(curve):
     print(f"stress at 1.1 x the peak strain {s11 / peak:.3f} x peak, post-peak minimum "
           f"{stress[post].min() / peak:.3f} x peak")
     # a softening branch, not a brittle drop: at 1.1 x the peak strain the
-    # stress still holds half of the peak (measured 0.74; the brittle
+    # stress still holds half of the peak (measured 0.84; the brittle
     # range-1.1 concrete fell to 5 % within 0.02 x its peak strain)
     assert s11 > 0.5 * peak, (s11, peak)
     # ... and it does come down: the stress falls below half the peak (the
-    # deck's failure criterion) at a larger strain; measured 0.33 x peak.
+    # deck's failure criterion) at a larger strain (the deck loads up to
+    # emax 6e-3 for it); measured 0.39 x peak.
     # The fragments, still pressed by the platens, may carry load again
     # (friction), so the minimum after the peak is what counts
     assert stress[post].min() < 0.5 * peak, (stress[post].min(), peak)

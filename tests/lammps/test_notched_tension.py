@@ -26,8 +26,8 @@ DECK = mt.ROOT / "inputs" / "compression" / "in.compression"
 SDIR = mt.ROOT / "inputs" / "compression"
 NOTCH = 0.1          # the calibration's notch depth per side (x W)
 # the small r15 specimen with calibrated.r15.in, measured (run_test, 1 rank,
-# 0.1 /s; the default specimen: 141.8 J/m^2, the calibration's G_F)
-SMALL_GF_NOTCHED = 106.8     # J/m^2
+# 0.1 /s; the default specimen: 157.1 J/m^2, the calibration's G_F)
+SMALL_GF_NOTCHED = 119.8     # J/m^2
 
 
 def slot_mask(xy, s, notch, width):
