@@ -83,6 +83,23 @@ def block_data(wd):
     return path
 
 
+def check_joints(kt_j: float) -> int:
+    """The couplet's joint tensile strength, its direct-shear fit and the
+    blocks' strength with the given kt_j and the current concrete (is a
+    joint factor still right after the concrete was recalibrated?)."""
+    wd = Path(tempfile.mkdtemp(prefix="wall_joints_check_"))
+    ft_j = cv.table_value("ft_j")
+    ten = couplet(wd / "tension", "tension", kt_j=kt_j)
+    shear = [couplet(wd / f"shear_{s:g}", "shear", s, kt_j=kt_j) for s in SIGMAS]
+    c, mu = cv.mohr_coulomb(SIGMAS, [r["peak"] for r in shear])
+    block = couplet(wd / "tension_block", "tension", data=block_data(wd / "block"))
+    print(f"kt_j {kt_j:.5g} (kt_c {cv.calibrated_value('kt_c', MAT / 'calibrated.r15.in'):.4f}): "
+          f"ft_j {ten['peak'] / 1e6:.3f} MPa (target {ft_j / 1e6:g}); shear fit c {c / 1e6:.3f} MPa, "
+          f"mu {mu:.3f}; blocks {block['peak'] / 1e6:.3f} MPa; joint / blocks "
+          f"{ten['peak'] / block['peak']:.3f}")
+    return 0
+
+
 def joints(args):
     if not DATA.exists():
         raise SystemExit(f"{DATA} missing: cd tools && python3 -m scenes build couplet --range 1.5 "
@@ -213,7 +230,10 @@ def end_joint_bonds(d, heights):
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     sub = p.add_subparsers(dest="cmd", required=True)
-    sub.add_parser("joints", help="calibrate kt_j on the range-1.5 couplet")
+    j = sub.add_parser("joints", help="calibrate kt_j on the range-1.5 couplet")
+    j.add_argument("--check", type=float, default=None, metavar="KT_J",
+                   help="only measure the couplet with this kt_j (tension, direct shear, the "
+                        "blocks) with the current concrete; writes nothing")
     m = sub.add_parser("measure", help="numbers of a wall or wall_frame run directory")
     m.add_argument("rundir")
     m.add_argument("--scene", choices=["wall", "wall_frame"], default=None,
@@ -225,6 +245,10 @@ def main(argv=None) -> int:
         if not (Path(args.rundir) / "breaks.log").exists():
             p.error(f"{args.rundir}: no breaks.log: not a wall run directory")
         return measure(args)
+    if args.check is not None:
+        if not args.check > 0:
+            p.error(f"--check {args.check}: kt_j must be > 0")
+        return check_joints(args.check)
     return joints(args)
 
 
