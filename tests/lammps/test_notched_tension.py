@@ -50,8 +50,11 @@ def mid_crossings(top, mid, keep_x):
     return out
 
 
-def test_notch_deletes_the_slot_discs_and_every_bond_across(tmp_path):
-    run = mt.run_lammps(None, tmp_path, input_path=DECK, timeout=120,
+@pytest.mark.parametrize("np_", [1, 2])
+def test_notch_deletes_the_slot_discs_and_every_bond_across(tmp_path, np_):
+    # the same discs and bonds go on 1 and 2 ranks (the slots are regions of
+    # the data file's positions, before any step)
+    run = mt.run_lammps(None, tmp_path, input_path=DECK, timeout=120, np_=np_,
                         variables=dict(packing="random", range=1.5, small=1, mode="tension",
                                        notch=NOTCH, sdir=SDIR, emax=2e-5, estage=1e-5,
                                        epost=1e-5))
