@@ -136,3 +136,18 @@ def test_built_specimen_at_range(tmp_path):
     assert "variable s_range equal 1.3\n" in inc
     # the default range writes no s_range (the shipped includes stay as built)
     assert "s_range" not in (ROOT / "inputs" / "compression" / "specimen.small.scene.in").read_text()
+
+
+def test_wedged_packing_is_refused(tmp_path):
+    # inner bars 0.12 m from the faces of the small rc_wall_short (20-40 mm
+    # discs, 25 mm bars 0.07 m from the edge bars): the free discs wedge
+    # against the bars, and removing the overlaps would shrink them all to
+    # 0.84 of their size (a packing fraction of 0.60): an error, no file
+    with pytest.raises(SystemExit) as exc:
+        cli.main(["build", "rc_wall_short", "--small", "--range", "1.5", "--set", "cedge=0.12",
+                  "-o", str(tmp_path)])
+    msg = str(exc.value)
+    assert msg.startswith("scenes build rc_wall_short: random packing: removing the overlaps "
+                          "would shrink every free disc to 0.8"), msg
+    assert "wedged against the pinned discs" in msg
+    assert not list(tmp_path.iterdir())

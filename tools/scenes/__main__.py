@@ -27,9 +27,12 @@ def cmd_build(args):
     tol = builder.DEFAULT_TOL if args.tol is None else args.tol
     if args.range is not None:
         tol = builder.tol_for_range(args.range)
-    a = builder.build(args.scene, small=args.small, seed=args.seed, psd=args.psd,
-                      packing=args.packing, tol=tol, overrides=_overrides(args.set),
-                      verbose=args.verbose)
+    try:
+        a = builder.build(args.scene, small=args.small, seed=args.seed, psd=args.psd,
+                          packing=args.packing, tol=tol, overrides=_overrides(args.set),
+                          verbose=args.verbose)
+    except ValueError as exc:
+        sys.exit(f"scenes build {args.scene}: {exc}")
     stem = args.name or (args.scene + (".small" if args.small else ""))
     cmdline = "python3 -m scenes build " + " ".join(sys.argv[2:])
     data, inc = builder.write(a, args.out, stem, cmdline)

@@ -122,6 +122,11 @@ def fire_relax(x, r, pinned, L, ftol=1e-7, max_iter=40000, verbose=False):
     return np.mod(x, L), e, it
 
 
+# the final common radius factor of a sound jammed packing is 0.987-1.001
+# (every shipped scene); below this the overlaps forced a loose packing
+MIN_RADIUS_FACTOR = 0.95
+
+
 def random_packing(grading, width, height, seed, phi0=0.84, pinned=None, pinned_tag=None,
                    origin=(0.0, 0.0), verbose=False, phi_start=0.80, tol_phi=2e-3,
                    max_iter=8000):
@@ -204,6 +209,14 @@ def random_packing(grading, width, height, seed, phi0=0.84, pinned=None, pinned_
     s = float(np.min(dist / (rg[pairs[:, 0]] + rg[pairs[:, 1]]))) if len(pairs) else 1.0
     s = min(s, 1.0) * (1.0 - 1e-9)
     f = grow * s                            # final radius = drawn radius * f
+    if f < MIN_RADIUS_FACTOR:
+        # one deep overlap (a free disc wedged against pinned discs) would
+        # shrink every free disc: a loose packing, not the grading's
+        raise ValueError(
+            f"random packing: removing the overlaps would shrink every free disc to {f:.3f} of "
+            f"its jammed size (< {MIN_RADIUS_FACTOR}): discs are wedged against the pinned "
+            f"discs (bars); the gaps between them are too narrow for the grading "
+            f"(largest disc {2 * float(r.max()):.4g} m)")
     r_final = np.where(pinned_mask, r, r * f)
     # pinned discs keep their radius: they may have overlapped less; check
     xfin = xs * scale + org
