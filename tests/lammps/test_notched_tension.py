@@ -102,7 +102,7 @@ def test_notched_crack_runs_between_the_notches(notched):
     near = np.abs(y - 0.5 * s["H"]) <= 3 * s["dmax"]
     print(f"notched small r15: {conc.sum()} concrete breaks, {near.mean():.2%} within 3 dmax "
           f"of the notch plane; G_F {notched['GF']:.1f} J/m^2 (f_m[7] {notched['GF_dissipated']:.1f}),"
-          f" ft_net {notched['net_peak_Pa'] / 1e6:.3f} MPa, residual {notched['residual']:.4f}")
+          f" ft_net {notched['ft_net'] / 1e6:.3f} MPa, residual {notched['residual']:.4f}")
     assert conc.sum() >= 10
     assert SMALL_GF_NOTCHED * 0.85 < notched["GF"] < SMALL_GF_NOTCHED * 1.15
     assert near.mean() >= 0.9                     # one crack, at the notch
@@ -140,6 +140,6 @@ def test_material_analysis_reports_the_notched_test(notched):
     s = scene_include(True, 1.5)
     assert m["ligament"] == pytest.approx((1 - 2 * NOTCH) * s["W"], rel=1e-9)
     assert m["GF"] == pytest.approx(notched["GF"], rel=1e-12)
-    assert m["ft_net"] == pytest.approx(notched["net_peak_Pa"], rel=1e-12)
+    assert m["ft_net"] == pytest.approx(notched["ft_net"], rel=1e-12)
     assert "E" not in m and "nu" not in m
     assert report_lines(m)[1].split()[:2] == ["G_F", f"{m['GF']:.1f}"]

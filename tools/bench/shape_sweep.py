@@ -62,7 +62,7 @@ def run_point(point: dict[str, float], rate: float, np_: int, tension: bool,
     if notch > 0:
         nt = run_test("tension", var, np_=np_, range_=1.5, rate=rate, wpost=3e-4, notch=notch)
         row.update(GF_notched=nt["GF"], GF_notched_dissipated=nt["GF_dissipated"],
-                   ft_net_notched=nt["net_peak_Pa"], notched_residual=nt["residual"])
+                   ft_net_notched=nt["ft_net"], notched_residual=nt["residual"])
     row["seconds"] = round(time.time() - t0, 1)
     return row
 

@@ -83,16 +83,24 @@ def block_data(wd):
     return path
 
 
+def couplet_with(wd: Path, kt_j: float) -> dict:
+    """The couplet with the joint factor kt_j: tension, direct shear at
+    SIGMAS with its Mohr-Coulomb fit (c, mu), and the blocks alone (the
+    joint bonds made concrete)."""
+    ten = couplet(wd / "tension_ktj", "tension", kt_j=kt_j)
+    shear = [dict(sigma=s, **couplet(wd / f"shear_{s:g}", "shear", s, kt_j=kt_j)) for s in SIGMAS]
+    c, mu = cv.mohr_coulomb(SIGMAS, [r["peak"] for r in shear])
+    block = couplet(wd / "tension_block", "tension", data=block_data(wd / "block"))
+    return dict(tension=ten, shear=shear, c=c, mu=mu, block=block)
+
+
 def check_joints(kt_j: float) -> int:
     """The couplet's joint tensile strength, its direct-shear fit and the
     blocks' strength with the given kt_j and the current concrete (is a
     joint factor still right after the concrete was recalibrated?)."""
-    wd = Path(tempfile.mkdtemp(prefix="wall_joints_check_"))
+    m = couplet_with(Path(tempfile.mkdtemp(prefix="wall_joints_check_")), kt_j)
     ft_j = cv.table_value("ft_j")
-    ten = couplet(wd / "tension", "tension", kt_j=kt_j)
-    shear = [couplet(wd / f"shear_{s:g}", "shear", s, kt_j=kt_j) for s in SIGMAS]
-    c, mu = cv.mohr_coulomb(SIGMAS, [r["peak"] for r in shear])
-    block = couplet(wd / "tension_block", "tension", data=block_data(wd / "block"))
+    ten, c, mu, block = m["tension"], m["c"], m["mu"], m["block"]
     print(f"kt_j {kt_j:.5g} (kt_c {cv.calibrated_value('kt_c', MAT / 'calibrated.r15.in'):.4f}): "
           f"ft_j {ten['peak'] / 1e6:.3f} MPa (target {ft_j / 1e6:g}); shear fit c {c / 1e6:.3f} MPa, "
           f"mu {mu:.3f}; blocks {block['peak'] / 1e6:.3f} MPa; joint / blocks "
@@ -110,10 +118,8 @@ def joints(args):
     ft_j = cv.table_value("ft_j")
     first = couplet(wd / "tension_ktc", "tension")
     kt_j = kt_c * ft_j / first["peak"]
-    check = couplet(wd / "tension_ktj", "tension", kt_j=kt_j)
-    shear = [dict(sigma=s, **couplet(wd / f"shear_{s:g}", "shear", s, kt_j=kt_j)) for s in SIGMAS]
-    c, mu = cv.mohr_coulomb(SIGMAS, [r["peak"] for r in shear])
-    block = couplet(wd / "tension_block", "tension", data=block_data(wd / "block"))
+    m = couplet_with(wd, kt_j)
+    check, shear, c, mu, block = m["tension"], m["shear"], m["c"], m["mu"], m["block"]
     rec = dict(kind="joints at range 1.5 (the wall scenes)", date=time.strftime("%Y-%m-%d"),
                ranks=1, machine=dict(node=platform.node(), cpus=os.cpu_count()),
                command="python3 tools/bench/wall_numbers.py joints", data=str(DATA.relative_to(ROOT)),

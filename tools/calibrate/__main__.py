@@ -127,7 +127,7 @@ def measure(coef, small, np_, ft_target, range_=1.1, rate=0.2, wpost=3e-4, notch
         m["dirs"].append(nt["dir"])
         m.update(GF_unnotched=m["GF"], GF_unnotched_dissipated=m["GF_dissipated"],
                  GF=nt["GF"], GF_dissipated=nt["GF_dissipated"], notch=notch,
-                 ft_net_notched=nt["net_peak_Pa"], notched_residual=nt["residual"])
+                 ft_net_notched=nt["ft_net"], notched_residual=nt["residual"])
     m["tension_residual"] = ten["residual"]
     m["tension_strain_at_peak"] = ten["strain_at_peak"]
     m["tension_broken"] = dict(total=ten["broken"], tension=ten["tension"], shear=ten["shear"])

@@ -18,7 +18,8 @@ ROOT = Path(os.environ.get("MORTAR_ROOT") or Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "tests" / "lammps"))
 import mortar_testlib as mt  # noqa: E402  (run_lammps)
 from mortar_analysis.thermo import read_table  # noqa: E402  (tools/ is on sys.path via mortar_testlib)
-from mortar_analysis.material import curve_metrics, elastic_fit  # noqa: E402,F401  (the one copy; callers import them from here too)
+from mortar_analysis.material import (  # noqa: E402,F401  (the one copy; callers import them from here too)
+    SpecimenTest, curve_metrics, elastic_fit, notched_metrics)
 
 DECK = ROOT / "inputs" / "compression" / "in.compression"
 
@@ -46,7 +47,8 @@ def run_test(mode, variables, small=False, np_=2, keep=None, timeout=3600, range
     notch > 0 (tension): the double-edge notched test of the deck (-var
     notch, inputs/compression/notch.in); E and nu are then not measured
     (the notch is in the fitted part) and GF (J/m^2) = the platen work per
-    ligament area W (1 - 2 notch) x 1 m, GF_dissipated likewise from f_m[7]."""
+    ligament area W (1 - 2 notch) x 1 m, GF_dissipated likewise from f_m[7],
+    ft_net the peak force per ligament (mortar_analysis notched_metrics)."""
     wd = Path(keep) if keep else Path(tempfile.mkdtemp(prefix=f"calib_{mode}_"))
     s = scene_include(small, range_)
     var = dict(packing="random", mode=mode, small=1 if small else 0, range=range_,
@@ -80,8 +82,7 @@ def run_test(mode, variables, small=False, np_=2, keep=None, timeout=3600, range
                rate=rate, range=range_)
     out.update(curve_metrics(ss, s["H"], s["W"]))
     if notch > 0:
-        ligament = 1.0 - 2.0 * notch        # share of the width
-        out.update(notch=notch, GF=out["work"] / ligament,
-                   GF_dissipated=out.get("dissipated", float("nan")) / ligament,
-                   net_peak_Pa=out["peak_Pa"] / ligament)
+        # the ligament as the deck printed it (notch.in)
+        ligament = SpecimenTest.from_log(wd / "log.lammps").ligament
+        out.update(notch=notch, **notched_metrics(out, s["W"], ligament))
     return out

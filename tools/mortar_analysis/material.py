@@ -66,6 +66,18 @@ def curve_metrics(ss: np.ndarray, H: float, W: float) -> dict[str, float]:
     return out
 
 
+def notched_metrics(m: dict, W: float, ligament: float) -> dict[str, float]:
+    """The notched tension test's measures from curve_metrics m of a
+    specimen W wide with a ligament (m) between its notches: GF (J/m^2,
+    platen work per ligament area), GF_dissipated (f_m[7] likewise) and
+    ft_net (Pa, peak force per ligament)."""
+    share = ligament / W
+    out = dict(ligament=ligament, GF=float(m["work"]) / share, ft_net=float(m["peak_Pa"]) / share)
+    if "dissipated" in m:
+        out["GF_dissipated"] = float(m["dissipated"]) / share
+    return out
+
+
 def atom_dumps(workdir: str | Path) -> list[Path]:
     """The deck's atoms.STEP.dump files in step order."""
     files = list(Path(workdir).glob("atoms.*.dump"))
@@ -165,13 +177,8 @@ def measure(workdir: str | Path) -> dict[str, float | str]:
     out: dict[str, float | str] = dict(mode=test.mode, W=test.W, H=test.H)
     out.update(curve_metrics(ss, test.H, test.W))
     if test.ligament is not None:
-        # the notches sit in the fitted middle of the specimen: no E, nu; the
-        # crack's energy per ligament area, the net-section strength
-        share = test.ligament / test.W
-        out.update(ligament=test.ligament, GF=float(out["work"]) / share,
-                   ft_net=float(out["peak_Pa"]) / share)
-        if "dissipated" in out:
-            out["GF_dissipated"] = float(out["dissipated"]) / share
+        # the notches sit in the fitted middle of the specimen: no E, nu
+        out.update(notched_metrics(out, test.W, test.ligament))
         return out
     sign = 1 if test.mode == "compression" else -1
     E, nu, _ = elastic_fit(workdir, test.W, test.H, sign, smax=float(out["peak_Pa"]))
