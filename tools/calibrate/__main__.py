@@ -308,6 +308,12 @@ def main(argv=None):
         if k not in base:
             ap.error(f"--hold {k}: unknown coefficient (expected one of {', '.join(base)})")
     history = []
+
+    def save_record():
+        Path(record).write_text(json.dumps(dict(target=tgt, small=args.small, range=args.range,
+                                                rate=rate, wpost=args.wpost, notch=notch,
+                                                slow=slow, held=args.hold, history=history),
+                                           indent=1, default=float))
     n = 1 if args.measure_only else args.iter + 1
     for it in range(n):
         m = measure({k: coef[k] for k in base}, args.small, args.np, tgt["ft"], range_=args.range,
@@ -327,11 +333,7 @@ def main(argv=None):
                   f"{m['tension_residual']:.3f}" +
                   (f"; notched test (notch {notch:g} W per side), unnotched GF "
                    f"{m['GF_unnotched']:.4g} J/m^2" if "GF_unnotched" in m else ""), flush=True)
-        # the record after every iteration (a long calibration may be stopped)
-        Path(record).write_text(json.dumps(dict(target=tgt, small=args.small, range=args.range,
-                                                rate=rate, wpost=args.wpost, notch=notch,
-                                                slow=slow, held=args.hold, history=history),
-                                           indent=1, default=float))
+        save_record()      # after every iteration (a long calibration may be stopped)
         if it < n - 1:
             new = update(coef, m, tgt, history)
             new.update({k: coef[k] for k in args.hold})
@@ -352,10 +354,7 @@ def main(argv=None):
     if not args.measure_only:
         write_include(write, best["coef"], best["meas"], tgt, args.small, history, args.hold)
         print(f"wrote {write}")
-    Path(record).write_text(json.dumps(dict(target=tgt, small=args.small, range=args.range,
-                                            rate=rate, wpost=args.wpost, notch=notch,
-                                            slow=slow, held=args.hold, history=history),
-                                       indent=1, default=float))
+    save_record()
     print(f"wrote {record}")
 
 
